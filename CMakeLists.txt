@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(legato VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Every executable of a preset lands in build/<preset>/bin/.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(LEGATO_BUILD_TESTS "Build the tests" ON)
+option(LEGATO_BUILD_BENCH "Build legato-bench (Google Benchmark)" ON)
+set(LEGATO_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+set(LEGATO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder holding paper.txt and data/ (real third-party data for tests labelled realdata)")
+
+include(cmake/legato_options.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+include(cmake/find_yaml_cpp.cmake)
+if(LEGATO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(rt_core/estimator)
+add_subdirectory(config/loader)
+add_subdirectory(hil_tests/sim)
+if(LEGATO_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

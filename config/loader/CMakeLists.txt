@@ -1,0 +1,17 @@
+# config/loader: legato_config, the YAML -> RobotModel + EstimatorParams loader (start-up only,
+# never on the real-time path), and the legato-config-check tool.
+file(GLOB LEGATO_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(legato_config STATIC ${LEGATO_CONFIG_SOURCES})
+target_include_directories(legato_config
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(legato_config
+  PUBLIC legato_estimator_headers
+  PRIVATE yaml-cpp legato_options)
+
+add_executable(legato-config-check cli/config_check_main.cpp)
+target_link_libraries(legato-config-check PRIVATE legato_config legato_options)
+
+if(LEGATO_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,141 @@
+#include "estimator_section.hpp"
+
+#include <string>
+
+#include "units.hpp"
+
+namespace legato::config::detail {
+namespace {
+
+/// Whole number in [lo, hi]; `range_text` describes the range in the message.
+int read_int_in(const Value& v, long long lo, long long hi, const std::string& range_text) {
+  const long long n = v.integer();
+  if (n < lo || n > hi) v.fail("must be " + range_text + " (got " + std::to_string(n) + ")");
+  return static_cast<int>(n);
+}
+
+void read_imu_noise(const MapReader& m, ImuNoiseParams& p) {
+  p.gyro_noise_density =
+      m.number_or("gyro_noise_density", p.gyro_noise_density, Bound::kNonNegative);
+  p.accel_noise_density =
+      m.number_or("accel_noise_density", p.accel_noise_density, Bound::kNonNegative);
+  p.gyro_bias_random_walk =
+      m.number_or("gyro_bias_random_walk", p.gyro_bias_random_walk, Bound::kNonNegative);
+  p.accel_bias_random_walk =
+      m.number_or("accel_bias_random_walk", p.accel_bias_random_walk, Bound::kNonNegative);
+}
+
+void read_init(const MapReader& m, InitParams& p) {
+  p.stationary_duration_s =
+      m.number_or("stationary_duration_s", p.stationary_duration_s, Bound::kPositive);
+  p.max_gyro_std = m.number_or("max_gyro_std", p.max_gyro_std, Bound::kPositive);
+  p.max_accel_std = m.number_or("max_accel_std", p.max_accel_std, Bound::kPositive);
+  p.sigma_position = m.number_or("sigma_position", p.sigma_position, Bound::kNonNegative);
+  p.sigma_velocity = m.number_or("sigma_velocity", p.sigma_velocity, Bound::kNonNegative);
+  if (auto v = m.find("sigma_roll_pitch_deg")) {
+    p.sigma_roll_pitch = deg_to_rad(v->number(Bound::kNonNegative));
+  }
+  if (auto v = m.find("sigma_yaw_deg")) p.sigma_yaw = deg_to_rad(v->number(Bound::kNonNegative));
+  p.sigma_accel_bias = m.number_or("sigma_accel_bias", p.sigma_accel_bias, Bound::kNonNegative);
+  p.sigma_gyro_bias = m.number_or("sigma_gyro_bias", p.sigma_gyro_bias, Bound::kNonNegative);
+}
+
+void read_contact(const MapReader& m, ContactParams& p) {
+  if (auto v = m.find("model")) {
+    const std::string model = v->string();
+    if (model == "logistic") {
+      p.model = ContactModel::kLogistic;
+    } else if (model == "schmitt") {
+      p.model = ContactModel::kSchmittTrigger;
+    } else {
+      v->fail("must be 'logistic' or 'schmitt' (got '" + model + "')");
+    }
+  }
+  p.beta0 = m.number_or("beta0", p.beta0, Bound::kAny);
+  // A negative slope would make a harder push less likely to be a contact.
+  p.beta1 = m.number_or("beta1", p.beta1, Bound::kPositive);
+  p.schmitt_low_n = m.number_or("schmitt_low_n", p.schmitt_low_n, Bound::kNonNegative);
+  p.schmitt_high_n = m.number_or("schmitt_high_n", p.schmitt_high_n, Bound::kPositive);
+  if (!(p.schmitt_low_n < p.schmitt_high_n)) {
+    m.fail_at(m.has("schmitt_low_n") ? "schmitt_low_n" : "schmitt_high_n",
+              "schmitt_low_n (" + format_number(p.schmitt_low_n) +
+                  " N) must be below schmitt_high_n (" + format_number(p.schmitt_high_n) + " N)");
+  }
+  p.impact_force_rate = m.number_or("impact_force_rate", p.impact_force_rate, Bound::kPositive);
+  p.impact_hold_s = m.number_or("impact_hold_s", p.impact_hold_s, Bound::kNonNegative);
+}
+
+void read_leg_odometry(const MapReader& m, LegOdometryParams& p, int num_legs) {
+  p.sigma0 = m.number_or("sigma0", p.sigma0, Bound::kPositive);
+  p.alpha = m.number_or("alpha", p.alpha, Bound::kUnitInterval);
+  p.beta = m.number_or("beta", p.beta, Bound::kUnitInterval);
+  p.impact_sigma = m.number_or("impact_sigma", p.impact_sigma, Bound::kNonNegative);
+  p.spread_gain = m.number_or("spread_gain", p.spread_gain, Bound::kNonNegative);
+  p.joint_velocity_noise =
+      m.number_or("joint_velocity_noise", p.joint_velocity_noise, Bound::kNonNegative);
+  p.min_contact_probability =
+      m.number_or("min_contact_probability", p.min_contact_probability, Bound::kUnitInterval);
+  if (auto v = m.find("min_stance_legs")) {
+    p.min_stance_legs = read_int_in(
+        *v, 1, num_legs, "in 1.." + std::to_string(num_legs) + ", the robot's number of legs");
+  }
+  p.max_speed = m.number_or("max_speed", p.max_speed, Bound::kPositive);
+  p.slip_gate = m.number_or("slip_gate", p.slip_gate, Bound::kPositive);
+}
+
+void read_gating(const MapReader& m, GatingParams& p) {
+  p.chi2_1dof = m.number_or("chi2_1dof", p.chi2_1dof, Bound::kPositive);
+  p.chi2_3dof = m.number_or("chi2_3dof", p.chi2_3dof, Bound::kPositive);
+  p.chi2_6dof = m.number_or("chi2_6dof", p.chi2_6dof, Bound::kPositive);
+  if (auto v = m.find("max_consecutive_refusals")) {
+    p.max_consecutive_refusals = read_int_in(*v, 0, 1'000'000'000, ">= 0");
+  }
+}
+
+}  // namespace
+
+EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& robot) {
+  EstimatorParams p;  // the defaults of params.hpp
+  p.gravity = m.number_or("gravity", p.gravity, Bound::kPositive);
+  p.nominal_dt_s = m.number_or("nominal_dt_s", p.nominal_dt_s, Bound::kPositive);
+  p.max_dt_s = m.number_or("max_dt_s", p.max_dt_s, Bound::kPositive);
+  if (p.max_dt_s < p.nominal_dt_s) {
+    m.fail_at(m.has("max_dt_s") ? "max_dt_s" : "nominal_dt_s",
+              "max_dt_s (" + format_number(p.max_dt_s) + " s) must be >= nominal_dt_s (" +
+                  format_number(p.nominal_dt_s) + " s)");
+  }
+  p.history_span_s = m.number_or("history_span_s", p.history_span_s, Bound::kPositive);
+
+  if (auto v = m.find("bias_mode")) {
+    const std::string mode = v->string();
+    if (mode == "hold") {
+      p.bias_mode = BiasMode::kHold;
+    } else if (mode == "estimate") {
+      p.bias_mode = BiasMode::kEstimate;
+    } else {
+      v->fail("must be 'hold' or 'estimate' (got '" + mode + "')");
+    }
+  }
+
+  read_imu_noise(m.optional_map("imu_noise", {"gyro_noise_density", "accel_noise_density",
+                                              "gyro_bias_random_walk", "accel_bias_random_walk"}),
+                 p.imu);
+  read_init(m.optional_map("init", {"stationary_duration_s", "max_gyro_std", "max_accel_std",
+                                    "sigma_position", "sigma_velocity", "sigma_roll_pitch_deg",
+                                    "sigma_yaw_deg", "sigma_accel_bias", "sigma_gyro_bias"}),
+            p.init);
+  read_contact(m.optional_map("contact", {"model", "beta0", "beta1", "schmitt_low_n",
+                                          "schmitt_high_n", "impact_force_rate", "impact_hold_s"}),
+               p.contact);
+  read_leg_odometry(
+      m.optional_map("leg_odometry", {"sigma0", "alpha", "beta", "impact_sigma", "spread_gain",
+                                      "joint_velocity_noise", "min_contact_probability",
+                                      "min_stance_legs", "max_speed", "slip_gate"}),
+      p.leg_odometry, robot.num_legs);
+  read_gating(
+      m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_6dof", "max_consecutive_refusals"}),
+      p.gating);
+  return p;
+}
+
+}  // namespace legato::config::detail

@@ -1,0 +1,87 @@
+// Entry points: read the file, parse the YAML, hand the two sections to their readers.
+#include "legato/config/load_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "estimator_section.hpp"
+#include "robot_section.hpp"
+#include "yaml_reader.hpp"
+
+namespace legato::config {
+namespace {
+
+int line_of(const YAML::Mark& mark) { return mark.is_null() ? 0 : mark.line + 1; }
+
+LegatoConfig read_document(const YAML::Node& root, const std::string& file) {
+  const detail::Value root_value(file, root, "", root.Mark().is_null() ? 1 : root.Mark().line + 1);
+  if (!root.IsMap()) {
+    root_value.fail("expected a map with the sections 'robot' and 'estimator', got " +
+                    root_value.describe());
+  }
+  const detail::MapReader top = root_value.map({"robot", "estimator"});
+
+  LegatoConfig cfg;
+  cfg.source_file = file;
+  detail::read_robot_section(top.get("robot"), cfg);
+  cfg.estimator = detail::read_estimator_section(
+      top.optional_map("estimator",
+                       {"gravity", "nominal_dt_s", "max_dt_s", "history_span_s", "bias_mode",
+                        "imu_noise", "init", "contact", "leg_odometry", "gating"}),
+      cfg.robot);
+  return cfg;
+}
+
+}  // namespace
+
+LegatoConfig load_config_from_string(const std::string& yaml, const std::string& file_name) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(yaml);
+  } catch (const YAML::Exception& e) {
+    std::string message = "YAML syntax error: " + e.msg;
+    if (!e.mark.is_null()) message += " (column " + std::to_string(e.mark.column + 1) + ")";
+    throw ConfigError(file_name, line_of(e.mark), "", message);
+  }
+  if (documents.empty()) {
+    throw ConfigError(file_name, 0, "", "no YAML document (the file is empty)");
+  }
+  if (documents.size() > 1) {
+    throw ConfigError(file_name, line_of(documents[1].Mark()), "",
+                      "expected one YAML document, found " + std::to_string(documents.size()) +
+                          " (a line '---' starts another)");
+  }
+  try {
+    return read_document(documents.front(), file_name);
+  } catch (const YAML::Exception& e) {  // not expected: the readers check before converting
+    throw ConfigError(file_name, line_of(e.mark), "", e.msg);
+  }
+}
+
+LegatoConfig load_config(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path, 0, "", "is a directory, not a configuration file");
+  }
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw ConfigError(path, 0, "",
+                      "cannot open file: " + (err != 0 ? std::generic_category().message(err)
+                                                       : std::string("unknown error")));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, 0, "", "cannot read file");
+  return load_config_from_string(text.str(), path);
+}
+
+}  // namespace legato::config

@@ -1,0 +1,6 @@
+# hil_tests/sim: the simulated robot, world and sensors (the embedded default dataset).
+add_library(legato_sim STATIC
+  src/base_motion.cpp src/trot_gait.cpp src/leg_ik.cpp src/imu_profile.cpp src/robot_simulator.cpp
+  src/standing_pose.cpp)
+target_include_directories(legato_sim PUBLIC include)
+target_link_libraries(legato_sim PUBLIC legato_estimator PRIVATE legato_options)

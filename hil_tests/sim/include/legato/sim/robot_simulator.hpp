@@ -1,0 +1,95 @@
+#pragma once
+// The simulated robot of the foundation issue: a kinematic HyQ-like robot that stands, then trots
+// (or turns in place) with ideal or slipping feet, and the IMU and joint sensors that observe it.
+// Deterministic from its seed.
+#include <array>
+#include <random>
+
+#include "legato/estimator/robot_model.hpp"
+#include "legato/estimator/samples.hpp"
+#include "legato/sim/base_motion.hpp"
+#include "legato/sim/imu_profile.hpp"
+#include "legato/sim/trot_gait.hpp"
+
+namespace legato::sim {
+
+struct JointSensorNoise {
+  double position_sigma = 0.0;  // rad
+  double velocity_sigma = 0.0;  // rad/s
+  double torque_sigma = 0.0;    // N m
+};
+
+/// A stance foot of `leg` slides with `velocity_world` during [start_s, end_s].
+struct SlipSpec {
+  int leg = -1;  // -1: no slip
+  double start_s = 0.0;
+  double end_s = 0.0;
+  Vec3 velocity_world = Vec3::Zero();
+};
+
+struct SimulatorSpec {
+  double rate_hz = 1000.0;
+  double gravity = 9.80665;
+  BaseMotionSpec motion{};
+  GaitSpec gait{};
+  ImuProfile imu{};
+  JointSensorNoise joints{};
+  SlipSpec slip{};
+  /// Deterministic bias offsets added to the random turn-on biases, and a gyro bias step.
+  Vec3 accel_bias_offset = Vec3::Zero();
+  Vec3 gyro_bias_offset = Vec3::Zero();
+  Vec3 gyro_bias_step = Vec3::Zero();
+  double gyro_bias_step_time_s = 1e300;
+  std::uint64_t seed = 1;
+  TimeNs start_time_ns = 1'000'000'000;  // the first sample's time
+};
+
+struct GroundTruth {
+  TimeNs time_ns = 0;
+  Vec3 position = Vec3::Zero();        // p_w_b of the base link
+  Quat orientation = Quat::Identity(); // world <- base
+  Vec3 velocity_base = Vec3::Zero();   // base-link velocity in the base frame
+  Vec3 angular_velocity_base = Vec3::Zero();
+  Vec3 imu_position = Vec3::Zero();    // IMU origin in the world
+  Vec3 imu_velocity = Vec3::Zero();    // IMU origin velocity in the IMU frame
+  Quat imu_orientation = Quat::Identity();
+  Vec3 gyro_bias = Vec3::Zero();
+  Vec3 accel_bias = Vec3::Zero();
+  std::array<bool, kMaxLegs> stance{};
+};
+
+struct SimSample {
+  ImuSample imu;
+  JointSample joints;
+  GroundTruth truth;
+};
+
+class RobotSimulator {
+ public:
+  RobotSimulator(const RobotModel& model, const std::array<LegJointVec, kMaxLegs>& nominal_q,
+                 const SimulatorSpec& spec);
+
+  /// The sample at tick index k (k = 0, 1, ...): call with increasing k.
+  const SimSample& step();
+  [[nodiscard]] const SimulatorSpec& spec() const { return spec_; }
+  [[nodiscard]] const BaseMotion& motion() const { return motion_; }
+  [[nodiscard]] double time_s() const { return static_cast<double>(tick_) / spec_.rate_hz; }
+
+ private:
+  RobotModel model_;
+  SimulatorSpec spec_;
+  BaseMotion motion_;
+  TrotGait gait_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::array<LegJointVec, kMaxLegs> q_{};  // IK state (previous solution)
+  Vec3 gyro_bias_ = Vec3::Zero(), accel_bias_ = Vec3::Zero();
+  long tick_ = 0;
+  SimSample out_{};
+
+  Vec3 gaussian3(double sigma);
+  static TrotGait make_gait(const RobotModel& model, const std::array<LegJointVec, kMaxLegs>& nominal_q,
+                            const BaseMotion& motion, const GaitSpec& gait);
+};
+
+}  // namespace legato::sim

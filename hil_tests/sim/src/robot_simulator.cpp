@@ -1,0 +1,131 @@
+#include "legato/sim/robot_simulator.hpp"
+
+#include <cmath>
+
+#include "legato/estimator/kinematics.hpp"
+#include "legato/sim/leg_ik.hpp"
+
+namespace legato::sim {
+
+TrotGait RobotSimulator::make_gait(const RobotModel& model,
+                                   const std::array<LegJointVec, kMaxLegs>& nominal_q,
+                                   const BaseMotion& motion, const GaitSpec& gait) {
+  std::array<Vec3, kMaxLegs> feet{};
+  LegKinematics k;
+  for (int l = 0; l < model.num_legs; ++l) {
+    const auto lu = static_cast<std::size_t>(l);
+    leg_forward_kinematics(model.legs[lu], nominal_q[lu], k);
+    feet[lu] = k.foot_position;
+  }
+  return {motion, gait, feet, model.num_legs, model.legs[0].foot_radius};
+}
+
+RobotSimulator::RobotSimulator(const RobotModel& model,
+                               const std::array<LegJointVec, kMaxLegs>& nominal_q,
+                               const SimulatorSpec& spec)
+    : model_(model),
+      spec_(spec),
+      motion_(spec.motion),
+      gait_(make_gait(model, nominal_q, motion_, spec.gait)),
+      rng_(spec.seed),
+      q_(nominal_q) {
+  // Start standing on the ground: the base height puts the nominal feet on z = foot radius.
+  gyro_bias_ = gaussian3(spec_.imu.gyro_turn_on_bias) + spec_.gyro_bias_offset;
+  accel_bias_ = gaussian3(spec_.imu.accel_turn_on_bias) + spec_.accel_bias_offset;
+}
+
+Vec3 RobotSimulator::gaussian3(double sigma) {
+  if (sigma <= 0.0) return Vec3::Zero();
+  const double x = normal_(rng_), y = normal_(rng_), z = normal_(rng_);
+  return sigma * Vec3(x, y, z);
+}
+
+const SimSample& RobotSimulator::step() {
+  const double dt = 1.0 / spec_.rate_hz;
+  const double t = static_cast<double>(tick_) * dt;
+  const TimeNs t_ns = spec_.start_time_ns + static_cast<TimeNs>(std::llround(t * 1e9));
+  const BaseKinematics b = motion_.kinematics(t);
+  const Mat3& R_wb = b.pose.rotation;
+  const Vec3 g_w(0.0, 0.0, -spec_.gravity);
+
+  // Feet: world positions from the gait (plus a slip), joint angles by IK, rates from velocities.
+  GroundTruth& gt = out_.truth;
+  std::array<Vec3, kMaxLegs> foot_force_w{};
+  double load_sum = 0.0;
+  std::array<FootState, kMaxLegs> feet{};
+  for (int l = 0; l < model_.num_legs; ++l) {
+    const auto lu = static_cast<std::size_t>(l);
+    feet[lu] = gait_.foot(l, t);
+    const SlipSpec& s = spec_.slip;
+    if (l == s.leg && feet[lu].stance && t >= s.start_s) {
+      feet[lu].position_world += s.velocity_world * (std::min(t, s.end_s) - s.start_s);
+      if (t <= s.end_s) feet[lu].velocity_world += s.velocity_world;
+    }
+    gt.stance[lu] = feet[lu].stance;
+    load_sum += feet[lu].load_weight;
+  }
+  // Ground reaction forces carry the body: sum f = m (a - g), shared by the loaded feet.
+  const Vec3 f_total = spec_.gravity > 0 ? Vec3(model_.total_mass * (b.acceleration_world - g_w)) : Vec3::Zero();
+
+  JointSample& js = out_.joints;
+  js.time_ns = t_ns;
+  const Vec3 g_b = R_wb.transpose() * g_w;
+  LegKinematics k;
+  for (int l = 0; l < model_.num_legs; ++l) {
+    const auto lu = static_cast<std::size_t>(l);
+    const LegModel& leg = model_.legs[lu];
+    const Vec3 rel_w = feet[lu].position_world - b.pose.position;
+    const Vec3 foot_b = R_wb.transpose() * rel_w;
+    const Vec3 foot_vel_b = R_wb.transpose() * (feet[lu].velocity_world - b.velocity_world -
+                                               b.angular_velocity_world.cross(rel_w));
+    solve_leg_ik(leg, foot_b, q_[lu]);
+    const LegJointVec qd = joint_rates_for_foot_velocity(leg, q_[lu], foot_vel_b);
+    leg_forward_kinematics(leg, q_[lu], k);
+    foot_force_w[lu] = load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
+    const Vec3 f_b = R_wb.transpose() * foot_force_w[lu];
+    // Motors hold the leg's weight and resist the ground: tau = tau_g - J^T f.
+    const LegJointVec tau = leg_gravity_torque(leg, q_[lu], g_b) - k.foot_jacobian.transpose() * f_b;
+
+    LegJointSample& s = js.legs[lu];
+    s.valid = true;
+    for (int j = 0; j < leg.num_joints; ++j) {
+      const JointModel& jm = leg.joints[static_cast<std::size_t>(j)];
+      // Model angle = sign * raw + offset  =>  raw = sign * (model - offset).
+      s.position[j] = jm.sign * (q_[lu][j] - jm.offset) + spec_.joints.position_sigma * normal_(rng_);
+      s.velocity[j] = jm.sign * qd[j] + spec_.joints.velocity_sigma * normal_(rng_);
+      s.torque[j] = jm.sign * tau[j] + spec_.joints.torque_sigma * normal_(rng_);
+    }
+  }
+
+  // IMU at its mounting point: f = R_wi^T (a_imu - g), w = R_wi^T w_w, plus biases and noise.
+  const Mat3 R_wi = R_wb * model_.R_base_imu;
+  const Vec3 r_w = R_wb * model_.t_base_imu;
+  const Vec3& w = b.angular_velocity_world;
+  const Vec3 a_imu = b.acceleration_world + b.angular_acceleration_world.cross(r_w) + w.cross(w.cross(r_w));
+  const double sq = std::sqrt(spec_.rate_hz);  // white noise per sample: density * sqrt(rate)
+  ImuSample& imu = out_.imu;
+  imu.time_ns = t_ns;
+  imu.angular_rate = R_wi.transpose() * w + gyro_bias_ + gaussian3(spec_.imu.gyro_noise_density * sq);
+  imu.specific_force = R_wi.transpose() * (a_imu - g_w) + accel_bias_ +
+                       gaussian3(spec_.imu.accel_noise_density * sq);
+
+  gt.time_ns = t_ns;
+  gt.position = b.pose.position;
+  gt.orientation = Quat(R_wb).normalized();
+  gt.velocity_base = R_wb.transpose() * b.velocity_world;
+  gt.angular_velocity_base = R_wb.transpose() * w;
+  gt.imu_position = b.pose.position + r_w;
+  gt.imu_orientation = Quat(R_wi).normalized();
+  gt.imu_velocity = R_wi.transpose() * (b.velocity_world + w.cross(r_w));
+  gt.gyro_bias = gyro_bias_;
+  gt.accel_bias = accel_bias_;
+
+  // Biases wander for the next sample.
+  if (t < spec_.gyro_bias_step_time_s && t + dt >= spec_.gyro_bias_step_time_s) gyro_bias_ += spec_.gyro_bias_step;
+  gyro_bias_ += gaussian3(spec_.imu.gyro_bias_random_walk * std::sqrt(dt));
+  accel_bias_ += gaussian3(spec_.imu.accel_bias_random_walk * std::sqrt(dt));
+  ++tick_;
+  return out_;
+}
+
+}  // namespace legato::sim

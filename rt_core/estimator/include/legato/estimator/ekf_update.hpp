@@ -1,0 +1,98 @@
+#pragma once
+// Kalman measurement updates of the error-state EKF: chi-squared gating, the Joseph form (valid
+// for any gain, which the held-bias mode needs), injection into the nominal state and the
+// attitude reset Jacobian.
+#include <Eigen/Cholesky>
+
+#include "legato/estimator/state.hpp"
+
+namespace legato {
+
+enum class UpdateOutcome { kApplied, kGated, kNotPositiveDefinite };
+
+struct UpdateReport {
+  UpdateOutcome outcome = UpdateOutcome::kApplied;
+  double mahalanobis2 = 0.0;  // r^T S^-1 r
+};
+
+/// Injects an error-state estimate into the nominal state and applies the reset Jacobian
+/// G = blockdiag(I, I, I - [dtheta/2]x, I, I) to the covariance, P <- G P G^T.
+inline void inject_error(NominalState& x, Covariance& P, const ErrorVec& dx) {
+  x.position += dx.segment<3>(kPos);
+  x.velocity += dx.segment<3>(kVel);
+  const Vec3 dtheta = dx.segment<3>(kAtt);
+  x.orientation = (x.orientation * quat_exp(dtheta)).normalized();
+  x.accel_bias += dx.segment<3>(kAccBias);
+  x.gyro_bias += dx.segment<3>(kGyroBias);
+  const Mat3 G = Mat3::Identity() - 0.5 * skew(dtheta);
+  P.middleRows<3>(kAtt) = (G * P.middleRows<3>(kAtt)).eval();
+  P.middleCols<3>(kAtt) = (P.middleCols<3>(kAtt) * G.transpose()).eval();
+}
+
+/// Update with a measurement whose Jacobian selects one contiguous block of the error state:
+/// H = [0 .. I_M (at `offset`) .. 0]. `residual` is z - h(x). The selection structure makes S,
+/// K and the Joseph form cost O(15 * 15 * M) instead of dense 15x15 products.
+/// With `hold_biases` the bias rows of K are zeroed (Schmidt "consider" states).
+template <int M>
+UpdateReport update_selected_block(NominalState& x, Covariance& P,
+                                   const Eigen::Matrix<double, M, 1>& residual,
+                                   const Eigen::Matrix<double, M, M>& R, int offset,
+                                   double chi2_gate, bool hold_biases, bool force = false) {
+  using MatM = Eigen::Matrix<double, M, M>;
+  using Gain = Eigen::Matrix<double, kStateDim, M>;
+  UpdateReport rep;
+  const MatM S = P.template block<M, M>(offset, offset) + R;
+  const Eigen::LLT<MatM> llt(S);
+  if (llt.info() != Eigen::Success) {
+    rep.outcome = UpdateOutcome::kNotPositiveDefinite;
+    return rep;
+  }
+  rep.mahalanobis2 = residual.dot(llt.solve(residual));
+  if (!force && !(rep.mahalanobis2 <= chi2_gate)) {
+    rep.outcome = UpdateOutcome::kGated;
+    return rep;
+  }
+  // K = P H^T S^-1 = P(:, block) S^-1   (S symmetric: K^T = S^-1 P(block, :))
+  Gain K = llt.solve(P.template middleRows<M>(offset)).transpose();
+  if (hold_biases) K.template bottomRows<6>().setZero();
+  // Joseph form: P+ = (I - K H) P (I - K H)^T + K R K^T, with H a selection.
+  Covariance A = P - K * P.template middleRows<M>(offset);
+  P = A - A.template middleCols<M>(offset) * K.transpose() + K * R * K.transpose();
+  P = (0.5 * (P + P.transpose())).eval();
+  const ErrorVec dx = K * residual;
+  inject_error(x, P, dx);
+  return rep;
+}
+
+/// Update with a general Jacobian H (M x 15); the same gating, Joseph form and reset.
+template <int M>
+UpdateReport update_dense(NominalState& x, Covariance& P,
+                          const Eigen::Matrix<double, M, 1>& residual,
+                          const Eigen::Matrix<double, M, kStateDim>& H,
+                          const Eigen::Matrix<double, M, M>& R, double chi2_gate, bool hold_biases) {
+  using MatM = Eigen::Matrix<double, M, M>;
+  using Gain = Eigen::Matrix<double, kStateDim, M>;
+  UpdateReport rep;
+  const Eigen::Matrix<double, kStateDim, M> PHt = P * H.transpose();
+  const MatM S = H * PHt + R;
+  const Eigen::LLT<MatM> llt(S);
+  if (llt.info() != Eigen::Success) {
+    rep.outcome = UpdateOutcome::kNotPositiveDefinite;
+    return rep;
+  }
+  rep.mahalanobis2 = residual.dot(llt.solve(residual));
+  if (!(rep.mahalanobis2 <= chi2_gate)) {
+    rep.outcome = UpdateOutcome::kGated;
+    return rep;
+  }
+  Gain K = llt.solve(PHt.transpose()).transpose();
+  if (hold_biases) K.template bottomRows<6>().setZero();
+  const Covariance IKH = Covariance::Identity() - K * H;
+  P = IKH * P * IKH.transpose() + K * R * K.transpose();
+  P = (0.5 * (P + P.transpose())).eval();
+  const ErrorVec dx = K * residual;
+  inject_error(x, P, dx);
+  return rep;
+}
+
+}  // namespace legato

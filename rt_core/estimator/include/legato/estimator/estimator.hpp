@@ -1,0 +1,121 @@
+#pragma once
+// The inertial-leg-odometry estimator of paper §V-A: one call per 1 kHz tick.
+//
+//   tick(imu, joints, publish):
+//     1. predict with the IMU (dt from the timestamps),
+//     2. publish(predicted)  -- the state the controller gets, at once (paper §VI),
+//     3. leg odometry: kinematics, contact probabilities, weighted base velocity, Kalman update.
+//
+// Everything is allocated in the constructor; tick() never touches the heap, makes no OS call and
+// is deterministic: the same inputs give the same bits.
+#include <array>
+
+#include "legato/estimator/contact_classifier.hpp"
+#include "legato/estimator/correction.hpp"
+#include "legato/estimator/counters.hpp"
+#include "legato/estimator/imu_process_model.hpp"
+#include "legato/estimator/leg_odometry.hpp"
+#include "legato/estimator/params.hpp"
+#include "legato/estimator/robot_model.hpp"
+#include "legato/estimator/samples.hpp"
+#include "legato/estimator/state.hpp"
+#include "legato/estimator/static_initializer.hpp"
+
+namespace legato {
+
+enum class EstimatorStatus : std::uint8_t { kInitialising = 0, kRunning = 1 };
+
+/// Status bits of a published estimate.
+enum EstimateFlag : std::uint32_t {
+  kFlagImuRefused = 1u << 0,       // this tick's IMU sample was refused; the state is the last one
+  kFlagImuGap = 1u << 1,           // the sample came late (dt > 1.5 periods) or after a long gap
+  kFlagNoLegOdometry = 1u << 2,    // the last update had no leg odometry (IMU only)
+  kFlagLegOdometryGated = 1u << 3, // the last leg-odometry measurement failed its gate
+};
+
+/// The base link's state as the controller sees it (converted from the IMU-frame filter).
+struct BaseStateEstimate {
+  TimeNs time_ns = 0;
+  EstimatorStatus status = EstimatorStatus::kInitialising;
+  std::uint32_t flags = 0;
+  Vec3 position = Vec3::Zero();          // x_w_b
+  Quat orientation = Quat::Identity();   // world <- base
+  Vec3 velocity = Vec3::Zero();          // base velocity in the base frame
+  Vec3 angular_velocity = Vec3::Zero();  // base frame, bias-corrected
+  Vec3 position_std = Vec3::Zero();      // 1-sigma, world axes
+  Vec3 velocity_std = Vec3::Zero();      // 1-sigma, filter body axes
+  Vec3 attitude_std = Vec3::Zero();      // 1-sigma of the rotation-vector error, rad
+};
+
+class Estimator {
+ public:
+  Estimator(const RobotModel& model, const EstimatorParams& params);
+
+  /// One tick. Calls publish(const BaseStateEstimate&) with the predicted state before the
+  /// leg-odometry update, then applies the update. Returns the predicted state.
+  template <typename Publish>
+  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints, Publish&& publish) {
+    predict(imu);
+    publish(static_cast<const BaseStateEstimate&>(predicted_));
+    if (status_ == EstimatorStatus::kRunning && !(predicted_.flags & kFlagImuRefused)) {
+      update_leg_odometry(joints);
+    } else if (status_ == EstimatorStatus::kInitialising && !(predicted_.flags & kFlagImuRefused)) {
+      finish_initialisation_if_ready(joints);
+    }
+    return predicted_;
+  }
+  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints) {
+    return tick(imu, joints, [](const BaseStateEstimate&) {});
+  }
+
+  /// Attach a VO or AICP measurement of the past at its capture time (bounded re-filtering).
+  AttachResult attach_correction(const Correction& correction);
+
+  /// Starts the filter at a given state (tests, replay from a known pose); skips initialisation.
+  void start_at(const FilterState& state);
+
+  [[nodiscard]] EstimatorStatus status() const { return status_; }
+  /// The filter state after this tick's update (IMU/body frame of eq. 1).
+  [[nodiscard]] const FilterState& posterior() const { return filter_; }
+  /// The posterior converted to the base link, as published.
+  [[nodiscard]] BaseStateEstimate posterior_estimate() const { return to_base(filter_, 0); }
+  [[nodiscard]] const BaseStateEstimate& predicted() const { return predicted_; }
+  [[nodiscard]] const EstimatorCounters& counters() const { return counters_; }
+  [[nodiscard]] const LegOdometryMeasurement& last_leg_odometry() const { return last_lo_; }
+  [[nodiscard]] const std::array<FootObservation, kMaxLegs>& feet() const { return feet_; }
+  [[nodiscard]] const RobotModel& model() const { return model_; }
+  [[nodiscard]] const EstimatorParams& params() const { return params_; }
+
+ private:
+  void predict(const ImuSample& imu);
+  void update_leg_odometry(const JointSample& joints);
+  void finish_initialisation_if_ready(const JointSample& joints);
+  void observe_feet(const JointSample& joints, double dt);
+  [[nodiscard]] BaseStateEstimate to_base(const FilterState& s, std::uint32_t flags) const;
+
+  RobotModel model_;
+  EstimatorParams params_;
+  Vec3 gravity_world_;
+  // Rotation and position of the IMU (= filter body) frame in the base frame.
+  Mat3 R_base_imu_;
+  Vec3 t_base_imu_;
+
+  EstimatorStatus status_ = EstimatorStatus::kInitialising;
+  StaticInitializer initializer_;
+  bool init_window_complete_ = false;
+  ContactClassifier contact_;
+  LegOdometry leg_odometry_;
+
+  FilterState filter_{};
+  BaseStateEstimate predicted_{};
+  ImuSample last_imu_{};
+  bool have_last_imu_ = false;
+  TimeNs last_joint_time_ns_ = 0;
+  std::array<FootObservation, kMaxLegs> feet_{};
+  std::array<bool, kMaxLegs> impact_active_{};
+  LegOdometryMeasurement last_lo_{};
+  int consecutive_lo_refusals_ = 0;
+  EstimatorCounters counters_{};
+};
+
+}  // namespace legato

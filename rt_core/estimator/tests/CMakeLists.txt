@@ -1,0 +1,18 @@
+set(EST_TEST_LIBS legato_estimator legato_sim legato_config)
+set(EST_TEST_INC ${CMAKE_CURRENT_SOURCE_DIR})
+
+foreach(t kinematics imu_process_model ekf_update contact leg_odometry estimator_scenarios
+          bias_modes bad_input consistency_nees)
+  legato_add_test(NAME estimator_${t}_test SOURCES test_${t}.cpp LIBS ${EST_TEST_LIBS} LABELS unit)
+  target_include_directories(estimator_${t}_test PRIVATE ${EST_TEST_INC})
+endforeach()
+
+# Counts every heap allocation of the test binary (operator new and malloc are replaced).
+legato_add_test(NAME estimator_zero_alloc_test SOURCES test_zero_alloc.cpp support/counting_allocator.cpp
+                LIBS ${EST_TEST_LIBS} LABELS unit)
+target_include_directories(estimator_zero_alloc_test PRIVATE ${EST_TEST_INC})
+
+# Real data: the EuRoC ADIS16448 at rest (../shared/data/euroc_v1_01_micro).
+legato_add_test(NAME estimator_euroc_init_test SOURCES test_euroc_init.cpp LIBS ${EST_TEST_LIBS}
+                LABELS realdata)
+target_include_directories(estimator_euroc_init_test PRIVATE ${EST_TEST_INC})
