@@ -2,8 +2,11 @@
 add_library(legato_estimator_headers INTERFACE)
 target_include_directories(legato_estimator_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(legato_estimator_headers INTERFACE Eigen3::Eigen)
-# Eigen: no heap from fixed-size types, and a loud failure if anything dynamic slips in.
-target_compile_definitions(legato_estimator_headers INTERFACE EIGEN_NO_DEBUG_INFO)
+# Small fixed-size products (up to 15 x 15 x 15) are evaluated coefficient-wise and unrolled
+# instead of through Eigen's blocked GEMM, whose set-up costs more than the product at these
+# sizes (measured: the 3-dim Joseph update 0.8 -> see docs/benchmarks.md). Defined for every user
+# of the headers so all translation units agree.
+target_compile_definitions(legato_estimator_headers INTERFACE EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=64)
 
 file(GLOB LEGATO_ESTIMATOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 if(LEGATO_ESTIMATOR_SOURCES)

@@ -1,6 +1,6 @@
 #include "legato/estimator/contact_classifier.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 
 namespace legato {
@@ -45,7 +45,7 @@ Vec3 ground_reaction_force(const LegJacobian& J, const LegJointVec& tau, const L
     rhs -= J.col(j) * tau_ext[j];
     JJt += J.col(j) * J.col(j).transpose();
   }
-  return JJt.ldlt().solve(rhs);
+  return JJt.inverse() * rhs;  // 3x3 closed form; J J^T + lambda I is positive definite
 }
 
 }  // namespace legato

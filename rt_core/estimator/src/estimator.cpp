@@ -29,6 +29,8 @@ Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
       gravity_world_(0.0, 0.0, -params.gravity),
       R_base_imu_(model.R_base_imu),
       t_base_imu_(model.t_base_imu),
+      q_base_imu_(Quat(model.R_base_imu).normalized()),
+      base_origin_in_imu_(-(model.R_base_imu.transpose() * model.t_base_imu)),
       initializer_(params.init),
       contact_(params.contact),
       leg_odometry_(params.leg_odometry) {
@@ -134,8 +136,8 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
       qd[j] = jm.sign * js.velocity[j];
       tau[j] = jm.sign * js.torque[j];
     }
-    leg_forward_kinematics(leg, q, kin);
-    const LegJointVec tau_g = leg_gravity_torque(leg, q, g_base);
+    LegJointVec tau_g;
+    leg_kinematics_and_gravity_torque(leg, q, g_base, kin, tau_g);
     const Vec3 f_base = ground_reaction_force(kin.foot_jacobian, tau, tau_g, n);
     const double force_z = (R_wi * (R_ib * f_base)).z();
     f.contact = contact_.update(l, force_z, dt);
@@ -232,11 +234,9 @@ BaseStateEstimate Estimator::to_base(const FilterState& s, std::uint32_t flags) 
   e.flags = flags;
   // p_b = R_bi p_i + t_bi  =>  R_wb = R_wi R_bi^T,  p_wb = p_wi - R_wb t_bi,
   // v_b = R_bi (v_i + w_i x r_i),  r_i = -R_bi^T t_bi (base origin seen from the IMU).
-  const Quat q_bi(R_base_imu_);
-  e.orientation = (s.x.orientation * q_bi.conjugate()).normalized();
+  e.orientation = (s.x.orientation * q_base_imu_.conjugate()).normalized();
   e.position = s.x.position - (e.orientation * t_base_imu_);
-  const Vec3 r_i = -(R_base_imu_.transpose() * t_base_imu_);
-  e.velocity = R_base_imu_ * (s.x.velocity + s.angular_velocity.cross(r_i));
+  e.velocity = R_base_imu_ * (s.x.velocity + s.angular_velocity.cross(base_origin_in_imu_));
   e.angular_velocity = R_base_imu_ * s.angular_velocity;
   e.position_std = s.P.diagonal().segment<3>(kPos).cwiseMax(0.0).cwiseSqrt();
   e.velocity_std = s.P.diagonal().segment<3>(kVel).cwiseMax(0.0).cwiseSqrt();

@@ -72,17 +72,22 @@ void propagate_covariance(Covariance& P, const NominalState& x, const ImuStepInp
   M.middleRows<3>(kAtt) = b.Ftt * Pp.middleRows<3>(kAtt) - dt * Pp.middleRows<3>(kGyroBias);
   M.middleRows<6>(kAccBias) = Pp.middleRows<6>(kAccBias);
 
-  // P = M * Phi^T, by block columns.
-  P.middleCols<3>(kPos) = M.middleCols<3>(kPos) + M.middleCols<3>(kVel) * b.Fpv.transpose() +
-                          M.middleCols<3>(kAtt) * b.Fpt.transpose();
-  P.middleCols<3>(kVel) = M.middleCols<3>(kVel) * b.Fvv.transpose() +
-                          M.middleCols<3>(kAtt) * b.Fvt.transpose() - dt * M.middleCols<3>(kAccBias) +
-                          M.middleCols<3>(kGyroBias) * b.Fvg.transpose();
-  P.middleCols<3>(kAtt) = M.middleCols<3>(kAtt) * b.Ftt.transpose() - dt * M.middleCols<3>(kGyroBias);
-  P.middleCols<6>(kAccBias) = M.middleCols<6>(kAccBias);
+  // P = M * Phi^T. P is symmetric, so only the block-upper triangle (block row i <= block
+  // column j) is computed; the lower triangle is mirrored below.
+  auto Mb = [&M](int i, int k) { return M.block<3, 3>(i, k); };
+  for (int i = kPos; i <= kGyroBias; i += 3) {
+    if (i <= kPos)
+      P.block<3, 3>(i, kPos) = Mb(i, kPos) + Mb(i, kVel) * b.Fpv.transpose() + Mb(i, kAtt) * b.Fpt.transpose();
+    if (i <= kVel)
+      P.block<3, 3>(i, kVel) = Mb(i, kVel) * b.Fvv.transpose() + Mb(i, kAtt) * b.Fvt.transpose() -
+                               dt * Mb(i, kAccBias) + Mb(i, kGyroBias) * b.Fvg.transpose();
+    if (i <= kAtt) P.block<3, 3>(i, kAtt) = Mb(i, kAtt) * b.Ftt.transpose() - dt * Mb(i, kGyroBias);
+    if (i <= kAccBias) P.block<3, 3>(i, kAccBias) = Mb(i, kAccBias);
+    P.block<3, 3>(i, kGyroBias) = Mb(i, kGyroBias);
+  }
   P.diagonal() += qh;
   // Keep P exactly symmetric (round-off would otherwise accumulate over millions of ticks).
-  P = (0.5 * (P + P.transpose())).eval();
+  P.triangularView<Eigen::StrictlyLower>() = P.transpose();
 }
 
 Covariance error_transition(const NominalState& x, const ImuStepInput& u, const Vec3& g_w) {

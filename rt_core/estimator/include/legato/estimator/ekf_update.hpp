@@ -3,6 +3,7 @@
 // for any gain, which the held-bias mode needs), injection into the nominal state and the
 // attitude reset Jacobian.
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include "legato/estimator/state.hpp"
 
@@ -52,13 +53,21 @@ UpdateReport update_selected_block(NominalState& x, Covariance& P,
     rep.outcome = UpdateOutcome::kGated;
     return rep;
   }
-  // K = P H^T S^-1 = P(:, block) S^-1   (S symmetric: K^T = S^-1 P(block, :))
-  Gain K = llt.solve(P.template middleRows<M>(offset)).transpose();
+  // K = P H^T S^-1 = L S^-1 with L = P(:, block)   (S symmetric: K^T = S^-1 L^T).
+  const Gain L = P.template middleCols<M>(offset);
+  // S^-1 in closed form (3x3 cofactors; LU above that): cheaper than a blocked triangular solve
+  // with 15 right-hand sides at these sizes. S is known positive definite from the LLT above.
+  const MatM S_inv = S.inverse();
+  Gain K = L * S_inv;
   if (hold_biases) K.template bottomRows<6>().setZero();
-  // Joseph form: P+ = (I - K H) P (I - K H)^T + K R K^T, with H a selection.
-  Covariance A = P - K * P.template middleRows<M>(offset);
-  P = A - A.template middleCols<M>(offset) * K.transpose() + K * R * K.transpose();
-  P = (0.5 * (P + P.transpose())).eval();
+  // Joseph form P+ = (I - K H) P (I - K H)^T + K R K^T expanded for a selection H:
+  //   P+ = P - K L^T - L K^T + K S K^T = P + K N^T - L K^T,   N = K S - L,
+  // exact for any gain K (N = 0 for the optimal one; not for held biases). Only the upper triangle
+  // is kept and mirrored, so P stays exactly symmetric.
+  const Gain N = K * S - L;
+  P.noalias() += K * N.transpose();
+  P.noalias() -= L * K.transpose();
+  P.template triangularView<Eigen::StrictlyLower>() = P.transpose();
   const ErrorVec dx = K * residual;
   inject_error(x, P, dx);
   return rep;
@@ -89,7 +98,7 @@ UpdateReport update_dense(NominalState& x, Covariance& P,
   if (hold_biases) K.template bottomRows<6>().setZero();
   const Covariance IKH = Covariance::Identity() - K * H;
   P = IKH * P * IKH.transpose() + K * R * K.transpose();
-  P = (0.5 * (P + P.transpose())).eval();
+  P.template triangularView<Eigen::StrictlyLower>() = P.transpose();
   const ErrorVec dx = K * residual;
   inject_error(x, P, dx);
   return rep;

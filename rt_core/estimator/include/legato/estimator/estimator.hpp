@@ -99,6 +99,8 @@ class Estimator {
   // Rotation and position of the IMU (= filter body) frame in the base frame.
   Mat3 R_base_imu_;
   Vec3 t_base_imu_;
+  Quat q_base_imu_;
+  Vec3 base_origin_in_imu_;  // -R_base_imu^T t_base_imu
 
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
   StaticInitializer initializer_;

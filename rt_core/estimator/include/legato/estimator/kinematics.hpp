@@ -17,4 +17,9 @@ void leg_forward_kinematics(const LegModel& leg, const LegJointVec& q, LegKinema
 /// expressed in the base frame (tau_g = -sum_i J_com_i^T m_i g_b).
 LegJointVec leg_gravity_torque(const LegModel& leg, const LegJointVec& q, const Vec3& gravity_base);
 
+/// Both of the above from one pass over the chain (what the tick uses).
+void leg_kinematics_and_gravity_torque(const LegModel& leg, const LegJointVec& q,
+                                       const Vec3& gravity_base, LegKinematics& out,
+                                       LegJointVec& gravity_torque);
+
 }  // namespace legato
