@@ -28,6 +28,7 @@ endif()
 
 add_subdirectory(rt_core/estimator)
 add_subdirectory(config/loader)
+add_subdirectory(hil_tests/eval)
 add_subdirectory(hil_tests/sim)
 if(LEGATO_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -4,3 +4,7 @@ add_library(legato_sim STATIC
   src/standing_pose.cpp)
 target_include_directories(legato_sim PUBLIC include)
 target_link_libraries(legato_sim PUBLIC legato_estimator PRIVATE legato_options)
+
+add_executable(legato-sim tools/legato_sim_main.cpp)
+target_link_libraries(legato-sim PRIVATE legato_sim legato_eval legato_config legato_options)
+target_compile_definitions(legato-sim PRIVATE LEGATO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

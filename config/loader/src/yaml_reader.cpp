@@ -94,7 +94,7 @@ std::string format_number(double x) {
 // Value
 
 Value::Value(const std::string& file, YAML::Node node, std::string path, int line)
-    : file_(&file), node_(std::move(node)), path_(std::move(path)), line_(line) {}
+    : file_(&file), node_(node), path_(std::move(path)), line_(line) {}
 
 void Value::fail(const std::string& message) const {
   throw ConfigError(*file_, line_, path_, message);

@@ -8,7 +8,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 /// Smooth step r(s) = s^3 (10 - 15 s + 6 s^2) on [0, 1] and its integral.
-double smoothstep(double s) { return s <= 0 ? 0 : s >= 1 ? 1 : s * s * s * (10 - 15 * s + 6 * s * s); }
+double smoothstep(double s) {
+  return s <= 0 ? 0 : s >= 1 ? 1 : s * s * s * (10 - 15 * s + 6 * s * s);
+}
 double smoothstep_integral(double s) {
   if (s <= 0) return 0.0;
   if (s >= 1) return 0.5 + (s - 1.0);  // integral over [0, 1] is 1/2

@@ -32,9 +32,18 @@ ImuProfile fog_profile() {
 ImuProfile ideal_profile() { return ImuProfile{}; }
 
 bool imu_profile_by_name(std::string_view name, ImuProfile& out) {
-  if (name == "mems") { out = mems_profile(); return true; }
-  if (name == "fog") { out = fog_profile(); return true; }
-  if (name == "ideal") { out = ideal_profile(); return true; }
+  if (name == "mems") {
+    out = mems_profile();
+    return true;
+  }
+  if (name == "fog") {
+    out = fog_profile();
+    return true;
+  }
+  if (name == "ideal") {
+    out = ideal_profile();
+    return true;
+  }
   return false;
 }
 

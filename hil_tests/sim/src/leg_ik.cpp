@@ -28,7 +28,8 @@ double solve_leg_ik(const LegModel& leg, const Vec3& target, LegJointVec& q, int
   return err;
 }
 
-LegJointVec joint_rates_for_foot_velocity(const LegModel& leg, const LegJointVec& q, const Vec3& v) {
+LegJointVec joint_rates_for_foot_velocity(const LegModel& leg, const LegJointVec& q,
+                                          const Vec3& v) {
   LegKinematics k;
   leg_forward_kinematics(leg, q, k);
   return min_norm_solve(k.foot_jacobian, v, leg.num_joints, 0.0);

@@ -17,7 +17,7 @@ TrotGait RobotSimulator::make_gait(const RobotModel& model,
     leg_forward_kinematics(model.legs[lu], nominal_q[lu], k);
     feet[lu] = k.foot_position;
   }
-  return {motion, gait, feet, model.num_legs, model.legs[0].foot_radius};
+  return {motion, gait, feet, model.legs[0].foot_radius};
 }
 
 RobotSimulator::RobotSimulator(const RobotModel& model,
@@ -65,7 +65,8 @@ const SimSample& RobotSimulator::step() {
     load_sum += feet[lu].load_weight;
   }
   // Ground reaction forces carry the body: sum f = m (a - g), shared by the loaded feet.
-  const Vec3 f_total = spec_.gravity > 0 ? Vec3(model_.total_mass * (b.acceleration_world - g_w)) : Vec3::Zero();
+  const Vec3 f_total =
+      spec_.gravity > 0 ? Vec3(model_.total_mass * (b.acceleration_world - g_w)) : Vec3::Zero();
 
   JointSample& js = out_.joints;
   js.time_ns = t_ns;
@@ -77,21 +78,24 @@ const SimSample& RobotSimulator::step() {
     const Vec3 rel_w = feet[lu].position_world - b.pose.position;
     const Vec3 foot_b = R_wb.transpose() * rel_w;
     const Vec3 foot_vel_b = R_wb.transpose() * (feet[lu].velocity_world - b.velocity_world -
-                                               b.angular_velocity_world.cross(rel_w));
+                                                b.angular_velocity_world.cross(rel_w));
     solve_leg_ik(leg, foot_b, q_[lu]);
     const LegJointVec qd = joint_rates_for_foot_velocity(leg, q_[lu], foot_vel_b);
     leg_forward_kinematics(leg, q_[lu], k);
-    foot_force_w[lu] = load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
+    foot_force_w[lu] =
+        load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
     const Vec3 f_b = R_wb.transpose() * foot_force_w[lu];
     // Motors hold the leg's weight and resist the ground: tau = tau_g - J^T f.
-    const LegJointVec tau = leg_gravity_torque(leg, q_[lu], g_b) - k.foot_jacobian.transpose() * f_b;
+    const LegJointVec tau =
+        leg_gravity_torque(leg, q_[lu], g_b) - k.foot_jacobian.transpose() * f_b;
 
     LegJointSample& s = js.legs[lu];
     s.valid = true;
     for (int j = 0; j < leg.num_joints; ++j) {
       const JointModel& jm = leg.joints[static_cast<std::size_t>(j)];
       // Model angle = sign * raw + offset  =>  raw = sign * (model - offset).
-      s.position[j] = jm.sign * (q_[lu][j] - jm.offset) + spec_.joints.position_sigma * normal_(rng_);
+      s.position[j] =
+          jm.sign * (q_[lu][j] - jm.offset) + spec_.joints.position_sigma * normal_(rng_);
       s.velocity[j] = jm.sign * qd[j] + spec_.joints.velocity_sigma * normal_(rng_);
       s.torque[j] = jm.sign * tau[j] + spec_.joints.torque_sigma * normal_(rng_);
     }
@@ -101,11 +105,13 @@ const SimSample& RobotSimulator::step() {
   const Mat3 R_wi = R_wb * model_.R_base_imu;
   const Vec3 r_w = R_wb * model_.t_base_imu;
   const Vec3& w = b.angular_velocity_world;
-  const Vec3 a_imu = b.acceleration_world + b.angular_acceleration_world.cross(r_w) + w.cross(w.cross(r_w));
+  const Vec3 a_imu =
+      b.acceleration_world + b.angular_acceleration_world.cross(r_w) + w.cross(w.cross(r_w));
   const double sq = std::sqrt(spec_.rate_hz);  // white noise per sample: density * sqrt(rate)
   ImuSample& imu = out_.imu;
   imu.time_ns = t_ns;
-  imu.angular_rate = R_wi.transpose() * w + gyro_bias_ + gaussian3(spec_.imu.gyro_noise_density * sq);
+  imu.angular_rate =
+      R_wi.transpose() * w + gyro_bias_ + gaussian3(spec_.imu.gyro_noise_density * sq);
   imu.specific_force = R_wi.transpose() * (a_imu - g_w) + accel_bias_ +
                        gaussian3(spec_.imu.accel_noise_density * sq);
 
@@ -121,7 +127,8 @@ const SimSample& RobotSimulator::step() {
   gt.accel_bias = accel_bias_;
 
   // Biases wander for the next sample.
-  if (t < spec_.gyro_bias_step_time_s && t + dt >= spec_.gyro_bias_step_time_s) gyro_bias_ += spec_.gyro_bias_step;
+  if (t < spec_.gyro_bias_step_time_s && t + dt >= spec_.gyro_bias_step_time_s)
+    gyro_bias_ += spec_.gyro_bias_step;
   gyro_bias_ += gaussian3(spec_.imu.gyro_bias_random_walk * std::sqrt(dt));
   accel_bias_ += gaussian3(spec_.imu.accel_bias_random_walk * std::sqrt(dt));
   ++tick_;

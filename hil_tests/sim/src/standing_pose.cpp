@@ -4,7 +4,8 @@
 
 namespace legato::sim {
 
-double standing_height(const RobotModel& model, const std::array<LegJointVec, kMaxLegs>& nominal_q) {
+double standing_height(const RobotModel& model,
+                       const std::array<LegJointVec, kMaxLegs>& nominal_q) {
   LegKinematics k;
   double sum = 0.0;
   for (int l = 0; l < model.num_legs; ++l) {

@@ -10,18 +10,18 @@ double min_jerk(double s) { return s * s * s * (10 - 15 * s + 6 * s * s); }
 }  // namespace
 
 TrotGait::TrotGait(const BaseMotion& motion, const GaitSpec& spec,
-                   const std::array<Vec3, kMaxLegs>& nominal_feet_base, int num_legs,
-                   double foot_radius)
+                   const std::array<Vec3, kMaxLegs>& nominal_feet_base, double foot_radius)
     : motion_(motion),
       spec_(spec),
       nominal_(nominal_feet_base),
-      num_legs_(num_legs),
       foot_radius_(foot_radius),
       period_(1.0 / motion.spec().gait_frequency_hz),
       gait_start_(motion.spec().stand_duration_s) {}
 
 double TrotGait::stride_start(int leg, long stride) const {
-  return gait_start_ + (static_cast<double>(stride) + spec_.phase_offset[static_cast<std::size_t>(leg)]) * period_;
+  return gait_start_ +
+         (static_cast<double>(stride) + spec_.phase_offset[static_cast<std::size_t>(leg)]) *
+             period_;
 }
 
 Vec3 TrotGait::foothold(int leg, long stride) const {
@@ -36,7 +36,8 @@ Vec3 TrotGait::foothold(int leg, long stride) const {
 
 FootState TrotGait::foot_position_only(int leg, double t) const {
   FootState s;
-  const double phase_time = (t - gait_start_) / period_ - spec_.phase_offset[static_cast<std::size_t>(leg)];
+  const double phase_time =
+      (t - gait_start_) / period_ - spec_.phase_offset[static_cast<std::size_t>(leg)];
   const long stride = static_cast<long>(std::floor(phase_time));
   const double phase = phase_time - static_cast<double>(stride);
   // Strides that touched down before the gait started stand on the standing foothold (k = -1).
@@ -74,7 +75,8 @@ FootState TrotGait::foot(int leg, double t) const {
   if (!s.stance) {
     constexpr double h = 1e-5;
     s.velocity_world = (foot_position_only(leg, t + h).position_world -
-                        foot_position_only(leg, t - h).position_world) / (2 * h);
+                        foot_position_only(leg, t - h).position_world) /
+                       (2 * h);
   }
   return s;
 }

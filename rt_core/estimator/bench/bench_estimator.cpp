@@ -16,7 +16,8 @@ namespace legato {
 namespace {
 
 const config::LegatoConfig& hyq() {
-  static const config::LegatoConfig cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  static const config::LegatoConfig cfg =
+      config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
   return cfg;
 }
 

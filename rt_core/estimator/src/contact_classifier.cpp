@@ -35,8 +35,8 @@ FootContact ContactClassifier::update(int leg, double force_z, double dt) {
 
 void ContactClassifier::reset(int leg) { legs_[static_cast<std::size_t>(leg)] = LegState{}; }
 
-Vec3 ground_reaction_force(const LegJacobian& J, const LegJointVec& tau, const LegJointVec& tau_gravity,
-                           int num_joints) {
+Vec3 ground_reaction_force(const LegJacobian& J, const LegJointVec& tau,
+                           const LegJointVec& tau_gravity, int num_joints) {
   constexpr double kDamping = 1e-9;
   const LegJointVec tau_ext = (tau - tau_gravity).head(kMaxJointsPerLeg);
   Vec3 rhs = Vec3::Zero();

@@ -82,7 +82,8 @@ void Estimator::predict(const ImuSample& imu) {
   if (status_ == EstimatorStatus::kInitialising) {
     const int restarts_before = initializer_.restarts();
     init_window_complete_ = initializer_.add(imu);
-    counters_.init_restarts += static_cast<std::uint64_t>(initializer_.restarts() - restarts_before);
+    counters_.init_restarts +=
+        static_cast<std::uint64_t>(initializer_.restarts() - restarts_before);
     last_imu_ = imu;
     filter_.time_ns = imu.time_ns;
     predicted_ = to_base(filter_, flags);
@@ -110,7 +111,8 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
   const Mat3 R_wi = filter_.x.orientation.toRotationMatrix();
   const Vec3 g_base = R_base_imu_ * (R_wi.transpose() * gravity_world_);
   const Mat3 R_ib = R_base_imu_.transpose();
-  const double qd_var = params_.leg_odometry.joint_velocity_noise * params_.leg_odometry.joint_velocity_noise;
+  const double qd_var =
+      params_.leg_odometry.joint_velocity_noise * params_.leg_odometry.joint_velocity_noise;
   LegKinematics kin;
   for (int l = 0; l < model_.num_legs; ++l) {
     const auto lu = static_cast<std::size_t>(l);
@@ -159,17 +161,22 @@ void Estimator::update_leg_odometry(const JointSample& joints) {
   last_joint_time_ns_ = joints.time_ns;
   observe_feet(joints, dt);
 
-  const double gyro_var = params_.imu.gyro_noise_density * params_.imu.gyro_noise_density /
-                          params_.nominal_dt_s;
+  const double gyro_var =
+      params_.imu.gyro_noise_density * params_.imu.gyro_noise_density / params_.nominal_dt_s;
   last_lo_ = leg_odometry_.measure(feet_, model_.num_legs, filter_.angular_velocity, gyro_var,
                                    filter_.x.velocity);
   for (int l = 0; l < model_.num_legs; ++l) {
     if (last_lo_.slipped[static_cast<std::size_t>(l)]) ++counters_.feet_slip_rejected;
   }
   switch (last_lo_.refusal) {
-    case LegOdometryRefusal::kTooFewStanceLegs: ++counters_.lo_too_few_stance_legs; return;
-    case LegOdometryRefusal::kTooFast: ++counters_.lo_too_fast; return;
-    default: break;
+    case LegOdometryRefusal::kTooFewStanceLegs:
+      ++counters_.lo_too_few_stance_legs;
+      return;
+    case LegOdometryRefusal::kTooFast:
+      ++counters_.lo_too_fast;
+      return;
+    default:
+      break;
   }
 
   const Vec3 residual = last_lo_.velocity - filter_.x.velocity;

@@ -19,18 +19,18 @@ TransitionBlocks transition_blocks(const NominalState& x, const ImuStepInput& u,
   const double dt = u.dt;
   TransitionBlocks b;
   b.dt = dt;
-  b.Fpv = R * dt;                                   // d p_dot / d dv     = R
-  b.Fpt = -R * skew(x.velocity) * dt;               // d p_dot / d dtheta = -R [v]x
-  b.Fvv = Mat3::Identity() - skew(u.angular_rate) * dt;  // -[w]x
-  b.Fvt = skew(R.transpose() * g_w) * dt;           // d (R^T g) / d dtheta = [R^T g]x
-  b.Fvg = -skew(x.velocity) * dt;                   // d (-w x v) / d db_w = -[v]x
+  b.Fpv = R * dt;                                             // d p_dot / d dv     = R
+  b.Fpt = -R * skew(x.velocity) * dt;                         // d p_dot / d dtheta = -R [v]x
+  b.Fvv = Mat3::Identity() - skew(u.angular_rate) * dt;       // -[w]x
+  b.Fvt = skew(R.transpose() * g_w) * dt;                     // d (R^T g) / d dtheta = [R^T g]x
+  b.Fvg = -skew(x.velocity) * dt;                             // d (-w x v) / d db_w = -[v]x
   b.Ftt = quat_exp(-u.angular_rate * dt).toRotationMatrix();  // Exp(-w dt)
   return b;
 }
 
 /// Half of the discrete process noise, diagonal: (dt/2) * G Qc G^T.
 Eigen::Matrix<double, kStateDim, 1> half_process_noise(double dt, const ImuNoiseParams& n,
-                                                      bool estimate_biases) {
+                                                       bool estimate_biases) {
   Eigen::Matrix<double, kStateDim, 1> q = Eigen::Matrix<double, kStateDim, 1>::Zero();
   const double h = 0.5 * dt;
   q.segment<3>(kVel).setConstant(h * n.accel_noise_density * n.accel_noise_density);
@@ -65,8 +65,8 @@ void propagate_covariance(Covariance& P, const NominalState& x, const ImuStepInp
 
   // M = Phi * Pp, by block rows.
   Covariance M;
-  M.middleRows<3>(kPos) = Pp.middleRows<3>(kPos) + b.Fpv * Pp.middleRows<3>(kVel) +
-                          b.Fpt * Pp.middleRows<3>(kAtt);
+  M.middleRows<3>(kPos) =
+      Pp.middleRows<3>(kPos) + b.Fpv * Pp.middleRows<3>(kVel) + b.Fpt * Pp.middleRows<3>(kAtt);
   M.middleRows<3>(kVel) = b.Fvv * Pp.middleRows<3>(kVel) + b.Fvt * Pp.middleRows<3>(kAtt) -
                           dt * Pp.middleRows<3>(kAccBias) + b.Fvg * Pp.middleRows<3>(kGyroBias);
   M.middleRows<3>(kAtt) = b.Ftt * Pp.middleRows<3>(kAtt) - dt * Pp.middleRows<3>(kGyroBias);
@@ -77,7 +77,8 @@ void propagate_covariance(Covariance& P, const NominalState& x, const ImuStepInp
   auto Mb = [&M](int i, int k) { return M.block<3, 3>(i, k); };
   for (int i = kPos; i <= kGyroBias; i += 3) {
     if (i <= kPos)
-      P.block<3, 3>(i, kPos) = Mb(i, kPos) + Mb(i, kVel) * b.Fpv.transpose() + Mb(i, kAtt) * b.Fpt.transpose();
+      P.block<3, 3>(i, kPos) =
+          Mb(i, kPos) + Mb(i, kVel) * b.Fpv.transpose() + Mb(i, kAtt) * b.Fpt.transpose();
     if (i <= kVel)
       P.block<3, 3>(i, kVel) = Mb(i, kVel) * b.Fvv.transpose() + Mb(i, kAtt) * b.Fvt.transpose() -
                                dt * Mb(i, kAccBias) + Mb(i, kGyroBias) * b.Fvg.transpose();
@@ -105,7 +106,8 @@ Covariance error_transition(const NominalState& x, const ImuStepInput& u, const 
 }
 
 void propagate_covariance_dense(Covariance& P, const NominalState& x, const ImuStepInput& u,
-                                const Vec3& g_w, const ImuNoiseParams& noise, bool estimate_biases) {
+                                const Vec3& g_w, const ImuNoiseParams& noise,
+                                bool estimate_biases) {
   const Covariance F = error_transition(x, u, g_w);
   const Covariance Qh = half_process_noise(u.dt, noise, estimate_biases).asDiagonal();
   P = F * (P + Qh) * F.transpose() + Qh;

@@ -17,16 +17,19 @@ struct ChainFrames {
 /// two columns of R mix with cos and sin; any other axis goes through Rodrigues' formula.
 void rotate_about_joint_axis(Mat3& R, const Vec3& axis, double angle) {
   int k = -1;
-  if (axis.y() == 0.0 && axis.z() == 0.0) k = 0;
-  else if (axis.x() == 0.0 && axis.z() == 0.0) k = 1;
-  else if (axis.x() == 0.0 && axis.y() == 0.0) k = 2;
+  if (axis.y() == 0.0 && axis.z() == 0.0)
+    k = 0;
+  else if (axis.x() == 0.0 && axis.z() == 0.0)
+    k = 1;
+  else if (axis.x() == 0.0 && axis.y() == 0.0)
+    k = 2;
   if (k < 0) {
     R = (R * Eigen::AngleAxisd(angle, axis).toRotationMatrix()).eval();
     return;
   }
   const double c = std::cos(angle);
   const double s = axis[k] * std::sin(angle);  // axis[k] is +1 or -1
-  const int a = (k + 1) % 3, b = (k + 2) % 3;   // Rot_k: e_a -> c e_a + s e_b, e_b -> -s e_a + c e_b
+  const int a = (k + 1) % 3, b = (k + 2) % 3;  // Rot_k: e_a -> c e_a + s e_b, e_b -> -s e_a + c e_b
   const Vec3 ca = R.col(a), cb = R.col(b);
   R.col(a) = c * ca + s * cb;
   R.col(b) = c * cb - s * ca;
@@ -59,7 +62,8 @@ void foot_from_frames(const LegModel& leg, const ChainFrames& f, LegKinematics& 
   }
 }
 
-LegJointVec gravity_from_frames(const LegModel& leg, const ChainFrames& f, const Vec3& gravity_base) {
+LegJointVec gravity_from_frames(const LegModel& leg, const ChainFrames& f,
+                                const Vec3& gravity_base) {
   LegJointVec tau = LegJointVec::Zero();
   for (int i = 0; i < leg.num_joints; ++i) {
     const auto iu = static_cast<std::size_t>(i);
@@ -84,7 +88,8 @@ void leg_forward_kinematics(const LegModel& leg, const LegJointVec& q, LegKinema
   foot_from_frames(leg, f, out);
 }
 
-LegJointVec leg_gravity_torque(const LegModel& leg, const LegJointVec& q, const Vec3& gravity_base) {
+LegJointVec leg_gravity_torque(const LegModel& leg, const LegJointVec& q,
+                               const Vec3& gravity_base) {
   ChainFrames f;
   chain_frames(leg, q, f);
   return gravity_from_frames(leg, f, gravity_base);

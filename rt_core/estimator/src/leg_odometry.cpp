@@ -103,8 +103,8 @@ LegOdometryMeasurement LegOdometry::measure(const std::array<FootObservation, kM
   }
 
   // Adaptive sigma (updated every tick, so that it relaxes after impacts).
-  const double s = params_.sigma0 + (any_impact ? params_.impact_sigma : 0.0) +
-                   params_.spread_gain * spread;
+  const double s =
+      params_.sigma0 + (any_impact ? params_.impact_sigma : 0.0) + params_.spread_gain * spread;
   const double target = params_.beta * params_.sigma0 + (1.0 - params_.beta) * s;
   sigma_ = params_.alpha * sigma_ + (1.0 - params_.alpha) * target;
   m.sigma = sigma_;

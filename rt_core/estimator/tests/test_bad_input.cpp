@@ -81,7 +81,8 @@ TEST(BadInput, MissingSamplesAreIntegratedWithTheirTrueDt) {
   double worst = 0.0;
   for (int k = 0; k < 3000; ++k) {
     f.feed(f.simulator.step());
-    worst = std::max(worst, (f.est.posterior_estimate().velocity - f.last.truth.velocity_base).norm());
+    worst =
+        std::max(worst, (f.est.posterior_estimate().velocity - f.last.truth.velocity_base).norm());
   }
   EXPECT_LT(worst, 0.03);
   // Far beyond max_dt (clock jump): not integrated, re-anchored and counted.
@@ -96,8 +97,8 @@ TEST(BadInput, NonFiniteOrStaleLegsAreLeftOut) {
   const std::uint64_t updates_before = f.est.counters().lo_updates;
   for (int k = 0; k < 100; ++k) {
     sim::SimSample s = f.simulator.step();
-    s.joints.legs[0].torque[1] = kNaN;   // LF: garbage
-    s.joints.legs[1].valid = false;      // RF: stale
+    s.joints.legs[0].torque[1] = kNaN;  // LF: garbage
+    s.joints.legs[1].valid = false;     // RF: stale
     f.feed(s);
     EXPECT_FALSE(f.est.feet()[0].valid);
     EXPECT_FALSE(f.est.feet()[1].valid);

@@ -45,7 +45,7 @@ TEST(Consistency, AverageNeesInsideChiSquaredBounds) {
     p.imu.gyro_bias_random_walk = s.imu.gyro_bias_random_walk;
     p.imu.accel_bias_random_walk = s.imu.accel_bias_random_walk;
     p.leg_odometry.joint_velocity_noise = s.joints.velocity_sigma;
-    p.leg_odometry.sigma0 = 1e-4;       // no unmodelled error in this simulation
+    p.leg_odometry.sigma0 = 1e-4;  // no unmodelled error in this simulation
     p.leg_odometry.spread_gain = 0.0;
     p.leg_odometry.impact_sigma = 0.0;
     p.gating.chi2_3dof = 1e9;
@@ -94,8 +94,9 @@ TEST(Consistency, AverageNeesInsideChiSquaredBounds) {
   const double hi = chi2_quantile(dof, 1.959964) / kRuns;
   for (std::size_t i = 0; i < check_times.size(); ++i) {
     const Nees m{sum[i].position / kRuns, sum[i].velocity / kRuns, sum[i].attitude / kRuns};
-    std::printf("t = %.0f s: average NEES position %.3f velocity %.3f attitude %.3f (bounds %.3f..%.3f)\n",
-                check_times[i], m.position, m.velocity, m.attitude, lo, hi);
+    std::printf(
+        "t = %.0f s: average NEES position %.3f velocity %.3f attitude %.3f (bounds %.3f..%.3f)\n",
+        check_times[i], m.position, m.velocity, m.attitude, lo, hi);
     EXPECT_GT(m.position, lo);
     EXPECT_LT(m.position, hi);
     EXPECT_GT(m.velocity, lo);

@@ -22,7 +22,8 @@ TEST(Contact, ForceFromTorquesRecoversTheGroundForce) {
   const Vec3 f_est = ground_reaction_force(k.foot_jacobian, tau, tau_g, leg.num_joints);
   EXPECT_LT((f_est - f).norm(), 1e-4);  // N; the damping of the solve is 1e-9
   // Without compensating the leg's weight the estimate is off by tens of newtons.
-  const Vec3 f_raw = ground_reaction_force(k.foot_jacobian, tau, LegJointVec::Zero(), leg.num_joints);
+  const Vec3 f_raw =
+      ground_reaction_force(k.foot_jacobian, tau, LegJointVec::Zero(), leg.num_joints);
   EXPECT_GT((f_raw - f).norm(), 10.0);
 }
 
@@ -51,8 +52,8 @@ TEST(Contact, ImpactIsAFastForceRiseAndIsHeld) {
   ContactParams p;  // 40 kN/s, held 30 ms
   ContactClassifier c(p);
   EXPECT_FALSE(c.update(2, 0.0, 0.001).impact);
-  EXPECT_FALSE(c.update(2, 30.0, 0.001).impact);   // 30 kN/s: a normal loading
-  EXPECT_TRUE(c.update(2, 130.0, 0.001).impact);   // 100 kN/s
+  EXPECT_FALSE(c.update(2, 30.0, 0.001).impact);  // 30 kN/s: a normal loading
+  EXPECT_TRUE(c.update(2, 130.0, 0.001).impact);  // 100 kN/s
   for (int k = 0; k < 25; ++k) EXPECT_TRUE(c.update(2, 130.0, 0.001).impact) << k;
   for (int k = 0; k < 10; ++k) c.update(2, 130.0, 0.001);
   EXPECT_FALSE(c.update(2, 130.0, 0.001).impact);

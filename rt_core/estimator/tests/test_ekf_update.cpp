@@ -65,7 +65,8 @@ TEST(EkfUpdate, GatedMeasurementLeavesStateUntouched) {
   EXPECT_EQ(x.velocity, x0.velocity);
   EXPECT_EQ(P, P0);
   // Forced, the same residual is applied.
-  const auto forced = update_selected_block<3>(x, P, r, Mat3::Identity() * 1e-4, kVel, 16.27, false, true);
+  const auto forced =
+      update_selected_block<3>(x, P, r, Mat3::Identity() * 1e-4, kVel, 16.27, false, true);
   EXPECT_EQ(forced.outcome, UpdateOutcome::kApplied);
   EXPECT_NEAR(x.velocity.x(), 0.3 + 0.5, 1e-12);
 }

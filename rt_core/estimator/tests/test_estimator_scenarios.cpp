@@ -59,8 +59,9 @@ TEST(EstimatorScenario, ConstantVelocityTrotVelocityErrorBelowOneCmPerS) {
   EXPECT_GT(e.distance, 10.0);
   EXPECT_LT(e.velocity_rms, 0.01);
   EXPECT_LT(e.velocity_max, 0.03);
-  std::printf("trot: %.1f m, velocity rms %.4f max %.4f m/s, drift %.3f %% of distance\n", e.distance,
-              e.velocity_rms, e.velocity_max, 100 * e.position_drift.norm() / e.distance);
+  std::printf("trot: %.1f m, velocity rms %.4f max %.4f m/s, drift %.3f %% of distance\n",
+              e.distance, e.velocity_rms, e.velocity_max,
+              100 * e.position_drift.norm() / e.distance);
 }
 
 // Max deviation of the velocity estimate between a run with a slipping foot and the same run

@@ -13,9 +13,11 @@
 namespace legato {
 namespace {
 
-const std::filesystem::path kDir = std::filesystem::path(LEGATO_SHARED_DIR) / "data/euroc_v1_01_micro";
+const std::filesystem::path kDir =
+    std::filesystem::path(LEGATO_SHARED_DIR) / "data/euroc_v1_01_micro";
 
-std::vector<std::vector<double>> read_csv(const std::filesystem::path& file, std::vector<TimeNs>* times) {
+std::vector<std::vector<double>> read_csv(const std::filesystem::path& file,
+                                          std::vector<TimeNs>* times) {
   std::ifstream in(file);
   std::vector<std::vector<double>> rows;
   std::string line;
@@ -75,8 +77,10 @@ TEST(EurocRealData, InitialTiltWithinOneDegree) {
   const Quat q_wb(gt[0][3], gt[0][4], gt[0][5], gt[0][6]);
   const Vec3 up_body_true = q_wb.conjugate() * Vec3::UnitZ();
   const Vec3 up_body_est = est.posterior().x.orientation.conjugate() * Vec3::UnitZ();
-  const double tilt_deg = std::acos(std::clamp(up_body_true.dot(up_body_est), -1.0, 1.0)) * 180.0 / M_PI;
-  std::printf("EuRoC V1_01: gravity direction error after 4 s of initialisation: %.3f deg\n", tilt_deg);
+  const double tilt_deg =
+      std::acos(std::clamp(up_body_true.dot(up_body_est), -1.0, 1.0)) * 180.0 / M_PI;
+  std::printf("EuRoC V1_01: gravity direction error after 4 s of initialisation: %.3f deg\n",
+              tilt_deg);
   EXPECT_LT(tilt_deg, 1.0);
   // The gyro bias found is the mean rate at rest (README: about (-0.0013, 0.0201, 0.0789) rad/s).
   EXPECT_NEAR(est.posterior().x.gyro_bias.z(), 0.0789, 0.003);

@@ -58,7 +58,8 @@ TEST(ImuProcessModel, BlockSparsePropagationEqualsDense) {
   }
 }
 
-// Error of `a` relative to `b` in the error-state convention (p, v additive; R_a = R_b Exp(dtheta)).
+// Error of `a` relative to `b` in the error-state convention (p, v additive; R_a = R_b
+// Exp(dtheta)).
 ErrorVec state_difference(const NominalState& a, const NominalState& b) {
   ErrorVec d;
   d.segment<3>(kPos) = a.position - b.position;

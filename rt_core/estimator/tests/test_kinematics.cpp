@@ -48,7 +48,8 @@ void check_jacobians(const RobotModel& model, int samples_per_leg) {
 TEST(Kinematics, HyqJacobianMatchesFiniteDifferences) { check_jacobians(test::hyq().robot, 50); }
 
 TEST(Kinematics, HexapodSixJointJacobianMatchesFiniteDifferences) {
-  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/examples/hexapod_6x6.yaml");
+  const auto cfg =
+      config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/examples/hexapod_6x6.yaml");
   ASSERT_EQ(cfg.robot.num_legs, 6);
   for (int l = 0; l < 6; ++l) ASSERT_EQ(cfg.robot.legs[static_cast<std::size_t>(l)].num_joints, 6);
   check_jacobians(cfg.robot, 50);

@@ -9,7 +9,8 @@ namespace {
 
 std::array<FootObservation, kMaxLegs> four_feet(const Vec3& base_velocity, const Vec3& w) {
   std::array<FootObservation, kMaxLegs> f{};
-  const Vec3 pos[4] = {{0.37, 0.3, -0.6}, {0.37, -0.3, -0.6}, {-0.37, 0.3, -0.6}, {-0.37, -0.3, -0.6}};
+  const Vec3 pos[4] = {
+      {0.37, 0.3, -0.6}, {0.37, -0.3, -0.6}, {-0.37, 0.3, -0.6}, {-0.37, -0.3, -0.6}};
   for (int l = 0; l < 4; ++l) {
     auto& o = f[static_cast<std::size_t>(l)];
     o.valid = true;
@@ -97,7 +98,8 @@ TEST(LegOdometry, RefusesTooFewLegsAndTooFast) {
   const Vec3 w = Vec3::Zero();
   auto feet = four_feet(Vec3::Zero(), w);
   for (int l = 1; l < 4; ++l) feet[static_cast<std::size_t>(l)].contact.probability = 0.1;
-  EXPECT_EQ(lo.measure(feet, 4, w, 0.0, Vec3::Zero()).refusal, LegOdometryRefusal::kTooFewStanceLegs);
+  EXPECT_EQ(lo.measure(feet, 4, w, 0.0, Vec3::Zero()).refusal,
+            LegOdometryRefusal::kTooFewStanceLegs);
   const Vec3 fast(5.0, 0, 0);
   EXPECT_EQ(lo.measure(four_feet(fast, w), 4, w, 0.0, fast).refusal, LegOdometryRefusal::kTooFast);
 }

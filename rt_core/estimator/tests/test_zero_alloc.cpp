@@ -44,7 +44,8 @@ TEST(ZeroAllocation, TenThousandTicksAllocateNothing) {
   samples[8000].joints.legs[3].valid = false;
 
   Estimator est(test::hyq().robot, test::hyq().estimator);
-  for (int k = 0; k < 2100; ++k) est.tick(samples[static_cast<std::size_t>(k)].imu, samples[static_cast<std::size_t>(k)].joints);
+  for (int k = 0; k < 2100; ++k)
+    est.tick(samples[static_cast<std::size_t>(k)].imu, samples[static_cast<std::size_t>(k)].joints);
   ASSERT_EQ(est.status(), EstimatorStatus::kRunning);
 
   double checksum = 0.0;

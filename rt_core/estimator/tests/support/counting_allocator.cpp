@@ -62,7 +62,8 @@ void* counted_new_aligned(std::size_t n, std::align_val_t a) {
   g_new.fetch_add(1, std::memory_order_relaxed);
   void* p = nullptr;
   const std::size_t al = static_cast<std::size_t>(a);
-  if (posix_memalign(&p, al < sizeof(void*) ? sizeof(void*) : al, n ? n : 1) != 0) throw std::bad_alloc();
+  if (posix_memalign(&p, al < sizeof(void*) ? sizeof(void*) : al, n ? n : 1) != 0)
+    throw std::bad_alloc();
   if (LEGATO_COUNT_MALLOC) g_malloc.fetch_sub(1, std::memory_order_relaxed);
   return p;
 }
@@ -71,10 +72,18 @@ void* counted_new_aligned(std::size_t n, std::align_val_t a) {
 void* operator new(std::size_t n) { return counted_new(n); }
 void* operator new[](std::size_t n) { return counted_new(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try { return counted_new(n); } catch (...) { return nullptr; }
+  try {
+    return counted_new(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try { return counted_new(n); } catch (...) { return nullptr; }
+  try {
+    return counted_new(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void* operator new(std::size_t n, std::align_val_t a) { return counted_new_aligned(n, a); }
 void* operator new[](std::size_t n, std::align_val_t a) { return counted_new_aligned(n, a); }

@@ -31,12 +31,12 @@ inline sim::SimulatorSpec hyq_walk(double stand_s, double speed, double yaw_rate
 }
 
 struct RunErrors {
-  double velocity_rms = 0.0;   // m/s, base velocity (base frame) after initialisation
+  double velocity_rms = 0.0;  // m/s, base velocity (base frame) after initialisation
   double velocity_max = 0.0;
   Vec3 position_drift = Vec3::Zero();  // (p_est - p_est0) - (p_true - p_true0) at the end
-  double distance = 0.0;       // travelled by the true base after initialisation
-  double yaw_error_end = 0.0;  // rad
-  double tilt_error_max = 0.0; // rad, roll/pitch error
+  double distance = 0.0;               // travelled by the true base after initialisation
+  double yaw_error_end = 0.0;          // rad
+  double tilt_error_max = 0.0;         // rad, roll/pitch error
   long ticks_running = 0;
 };
 
@@ -47,9 +47,9 @@ inline double yaw_of(const Quat& q) {
 
 /// Runs the estimator (initialising itself while the robot stands) for `duration_s`;
 /// `skip_s` of running time is left out of the velocity statistics. `on_tick` sees each step.
-inline RunErrors run_scenario(Estimator& est, sim::RobotSimulator& simulator, double duration_s,
-                              double skip_s = 0.0,
-                              const std::function<void(const sim::SimSample&, const Estimator&)>& on_tick = {}) {
+inline RunErrors run_scenario(
+    Estimator& est, sim::RobotSimulator& simulator, double duration_s, double skip_s = 0.0,
+    const std::function<void(const sim::SimSample&, const Estimator&)>& on_tick = {}) {
   RunErrors e;
   const long n = std::lround(duration_s * simulator.spec().rate_hz);
   bool started = false;

@@ -21,14 +21,14 @@ struct BaseMotionSpec {
 };
 
 struct BasePose {
-  Vec3 position = Vec3::Zero();  // p_w_b
+  Vec3 position = Vec3::Zero();      // p_w_b
   Mat3 rotation = Mat3::Identity();  // R_w_b
 };
 
 struct BaseKinematics {
   BasePose pose;
-  Vec3 velocity_world = Vec3::Zero();        // d p_w_b / dt
-  Vec3 acceleration_world = Vec3::Zero();    // d^2 p_w_b / dt^2
+  Vec3 velocity_world = Vec3::Zero();      // d p_w_b / dt
+  Vec3 acceleration_world = Vec3::Zero();  // d^2 p_w_b / dt^2
   Vec3 angular_velocity_world = Vec3::Zero();
   Vec3 angular_acceleration_world = Vec3::Zero();
 };

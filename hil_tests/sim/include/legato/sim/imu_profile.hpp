@@ -5,12 +5,12 @@
 namespace legato::sim {
 
 struct ImuProfile {
-  double gyro_noise_density = 0.0;    // rad/s/sqrt(Hz)
-  double gyro_bias_random_walk = 0.0; // rad/s^2/sqrt(Hz)
-  double gyro_turn_on_bias = 0.0;     // rad/s, 1-sigma per axis
-  double accel_noise_density = 0.0;   // m/s^2/sqrt(Hz)
-  double accel_bias_random_walk = 0.0;// m/s^3/sqrt(Hz)
-  double accel_turn_on_bias = 0.0;    // m/s^2, 1-sigma per axis
+  double gyro_noise_density = 0.0;      // rad/s/sqrt(Hz)
+  double gyro_bias_random_walk = 0.0;   // rad/s^2/sqrt(Hz)
+  double gyro_turn_on_bias = 0.0;       // rad/s, 1-sigma per axis
+  double accel_noise_density = 0.0;     // m/s^2/sqrt(Hz)
+  double accel_bias_random_walk = 0.0;  // m/s^3/sqrt(Hz)
+  double accel_turn_on_bias = 0.0;      // m/s^2, 1-sigma per axis
 };
 
 /// The random-walk densities below are chosen so that the bias wanders by its data-sheet bias

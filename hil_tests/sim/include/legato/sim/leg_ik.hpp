@@ -6,9 +6,11 @@
 namespace legato::sim {
 
 /// Solves leg_forward_kinematics(leg, q) = target (base frame) in place; returns the residual norm.
-double solve_leg_ik(const LegModel& leg, const Vec3& target, LegJointVec& q, int max_iterations = 30);
+double solve_leg_ik(const LegModel& leg, const Vec3& target, LegJointVec& q,
+                    int max_iterations = 30);
 
 /// Least-squares joint rates for a foot velocity in the base frame: qdot = J^+ xdot.
-LegJointVec joint_rates_for_foot_velocity(const LegModel& leg, const LegJointVec& q, const Vec3& foot_velocity);
+LegJointVec joint_rates_for_foot_velocity(const LegModel& leg, const LegJointVec& q,
+                                          const Vec3& foot_velocity);
 
 }  // namespace legato::sim

@@ -46,12 +46,12 @@ struct SimulatorSpec {
 
 struct GroundTruth {
   TimeNs time_ns = 0;
-  Vec3 position = Vec3::Zero();        // p_w_b of the base link
-  Quat orientation = Quat::Identity(); // world <- base
-  Vec3 velocity_base = Vec3::Zero();   // base-link velocity in the base frame
+  Vec3 position = Vec3::Zero();         // p_w_b of the base link
+  Quat orientation = Quat::Identity();  // world <- base
+  Vec3 velocity_base = Vec3::Zero();    // base-link velocity in the base frame
   Vec3 angular_velocity_base = Vec3::Zero();
-  Vec3 imu_position = Vec3::Zero();    // IMU origin in the world
-  Vec3 imu_velocity = Vec3::Zero();    // IMU origin velocity in the IMU frame
+  Vec3 imu_position = Vec3::Zero();  // IMU origin in the world
+  Vec3 imu_velocity = Vec3::Zero();  // IMU origin velocity in the IMU frame
   Quat imu_orientation = Quat::Identity();
   Vec3 gyro_bias = Vec3::Zero();
   Vec3 accel_bias = Vec3::Zero();
@@ -88,7 +88,8 @@ class RobotSimulator {
   SimSample out_{};
 
   Vec3 gaussian3(double sigma);
-  static TrotGait make_gait(const RobotModel& model, const std::array<LegJointVec, kMaxLegs>& nominal_q,
+  static TrotGait make_gait(const RobotModel& model,
+                            const std::array<LegJointVec, kMaxLegs>& nominal_q,
                             const BaseMotion& motion, const GaitSpec& gait);
 };
 

@@ -10,8 +10,8 @@
 namespace legato::sim {
 
 struct GaitSpec {
-  double duty_factor = 0.6;      // stance share of a stride (trot: 0.5-0.65)
-  double swing_height = 0.08;    // m
+  double duty_factor = 0.6;    // stance share of a stride (trot: 0.5-0.65)
+  double swing_height = 0.08;  // m
   /// Phase offset of each leg in the stride, in [0, 1). Trot: LF 0, RF 0.5, LH 0.5, RH 0.
   std::array<double, kMaxLegs> phase_offset{0.0, 0.5, 0.5, 0.0, 0.0, 0.5};
   /// Share of stance over which a foot's load ramps up after touchdown and down before lift-off.
@@ -29,7 +29,7 @@ class TrotGait {
  public:
   /// `nominal_feet_base` are the feet centres in the base frame in the standing posture.
   TrotGait(const BaseMotion& motion, const GaitSpec& spec,
-           const std::array<Vec3, kMaxLegs>& nominal_feet_base, int num_legs, double foot_radius);
+           const std::array<Vec3, kMaxLegs>& nominal_feet_base, double foot_radius);
 
   [[nodiscard]] FootState foot(int leg, double t) const;
   [[nodiscard]] const GaitSpec& spec() const { return spec_; }
@@ -42,7 +42,6 @@ class TrotGait {
   const BaseMotion& motion_;
   GaitSpec spec_;
   std::array<Vec3, kMaxLegs> nominal_;
-  int num_legs_;
   double foot_radius_;
   double period_;
   double gait_start_;

@@ -36,9 +36,10 @@ class ContactClassifier {
 };
 
 /// Ground reaction force on the foot in the frame of J from joint torques:
-///   f = -J^-T (tau - tau_g),   via the damped normal equations (J J^T + lambda I) f = -J (tau - tau_g)
+///   f = -J^-T (tau - tau_g),   via the damped normal equations (J J^T + lambda I) f = -J (tau -
+///   tau_g)
 /// so that legs with more or fewer than 3 joints work too. tau_g holds the leg's own weight.
-Vec3 ground_reaction_force(const LegJacobian& J, const LegJointVec& tau, const LegJointVec& tau_gravity,
-                           int num_joints);
+Vec3 ground_reaction_force(const LegJacobian& J, const LegJointVec& tau,
+                           const LegJointVec& tau_gravity, int num_joints);
 
 }  // namespace legato

@@ -78,7 +78,8 @@ template <int M>
 UpdateReport update_dense(NominalState& x, Covariance& P,
                           const Eigen::Matrix<double, M, 1>& residual,
                           const Eigen::Matrix<double, M, kStateDim>& H,
-                          const Eigen::Matrix<double, M, M>& R, double chi2_gate, bool hold_biases) {
+                          const Eigen::Matrix<double, M, M>& R, double chi2_gate,
+                          bool hold_biases) {
   using MatM = Eigen::Matrix<double, M, M>;
   using Gain = Eigen::Matrix<double, kStateDim, M>;
   UpdateReport rep;

@@ -27,10 +27,10 @@ enum class EstimatorStatus : std::uint8_t { kInitialising = 0, kRunning = 1 };
 
 /// Status bits of a published estimate.
 enum EstimateFlag : std::uint32_t {
-  kFlagImuRefused = 1u << 0,       // this tick's IMU sample was refused; the state is the last one
-  kFlagImuGap = 1u << 1,           // the sample came late (dt > 1.5 periods) or after a long gap
-  kFlagNoLegOdometry = 1u << 2,    // the last update had no leg odometry (IMU only)
-  kFlagLegOdometryGated = 1u << 3, // the last leg-odometry measurement failed its gate
+  kFlagImuRefused = 1u << 0,        // this tick's IMU sample was refused; the state is the last one
+  kFlagImuGap = 1u << 1,            // the sample came late (dt > 1.5 periods) or after a long gap
+  kFlagNoLegOdometry = 1u << 2,     // the last update had no leg odometry (IMU only)
+  kFlagLegOdometryGated = 1u << 3,  // the last leg-odometry measurement failed its gate
 };
 
 /// The base link's state as the controller sees it (converted from the IMU-frame filter).
@@ -54,7 +54,8 @@ class Estimator {
   /// One tick. Calls publish(const BaseStateEstimate&) with the predicted state before the
   /// leg-odometry update, then applies the update. Returns the predicted state.
   template <typename Publish>
-  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints, Publish&& publish) {
+  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints,
+                                Publish&& publish) {
     predict(imu);
     publish(static_cast<const BaseStateEstimate&>(predicted_));
     if (status_ == EstimatorStatus::kRunning && !(predicted_.flags & kFlagImuRefused)) {

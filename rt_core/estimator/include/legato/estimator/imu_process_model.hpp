@@ -1,7 +1,8 @@
 #pragma once
 // Direct inertial process model (paper §V): the IMU drives the prediction of eq. 1.
 //   p_dot = R v,   v_dot = f + R^T g - w x v,   R_dot = R [w]x,   b_a, b_w random walks,
-// with w = w_m - b_w and f = f_m - b_a in the body (IMU) frame and g = (0, 0, -gravity) in the world.
+// with w = w_m - b_w and f = f_m - b_a in the body (IMU) frame and g = (0, 0, -gravity) in the
+// world.
 #include "legato/estimator/params.hpp"
 #include "legato/estimator/state.hpp"
 
@@ -35,6 +36,7 @@ void propagate_covariance_dense(Covariance& P, const NominalState& x, const ImuS
                                 bool estimate_biases);
 
 /// The dense transition matrix Phi of one step (for tests and the baseline).
-Covariance error_transition(const NominalState& x, const ImuStepInput& u, const Vec3& gravity_world);
+Covariance error_transition(const NominalState& x, const ImuStepInput& u,
+                            const Vec3& gravity_world);
 
 }  // namespace legato

@@ -6,7 +6,7 @@
 namespace legato {
 
 struct LegKinematics {
-  Vec3 foot_position = Vec3::Zero();          // x_b_f: foot centre in the base frame
+  Vec3 foot_position = Vec3::Zero();                // x_b_f: foot centre in the base frame
   LegJacobian foot_jacobian = LegJacobian::Zero();  // d x_b_f / d q (columns past num_joints are 0)
 };
 

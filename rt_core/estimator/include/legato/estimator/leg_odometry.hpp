@@ -16,30 +16,25 @@ namespace legato {
 
 /// One foot's kinematics in the filter's body frame, prepared by the estimator.
 struct FootObservation {
-  bool valid = false;                 // leg has fresh, finite joint data
-  Vec3 position = Vec3::Zero();       // x_b_f
-  Vec3 velocity = Vec3::Zero();       // xdot_b_f = J qdot
+  bool valid = false;                       // leg has fresh, finite joint data
+  Vec3 position = Vec3::Zero();             // x_b_f
+  Vec3 velocity = Vec3::Zero();             // xdot_b_f = J qdot
   Mat3 velocity_covariance = Mat3::Zero();  // from joint velocity noise: J Sigma_qdot J^T
   FootContact contact{};
 };
 
-enum class LegOdometryRefusal : int {
-  kNone = 0,
-  kTooFewStanceLegs,
-  kTooFast,
-  kCount
-};
+enum class LegOdometryRefusal : int { kNone = 0, kTooFewStanceLegs, kTooFast, kCount };
 
 struct LegOdometryMeasurement {
   bool valid = false;
   LegOdometryRefusal refusal = LegOdometryRefusal::kNone;
-  Vec3 velocity = Vec3::Zero();         // base velocity in the body frame
-  Mat3 covariance = Mat3::Identity();   // R of the update
-  double sigma = 0.0;                   // current adaptive sigma
-  double spread = 0.0;                  // weighted spread of the feet's velocities
-  int stance_legs = 0;                  // feet that voted
-  std::array<bool, kMaxLegs> used{};    // foot voted this tick
-  std::array<bool, kMaxLegs> slipped{}; // foot was dropped by the slip gate
+  Vec3 velocity = Vec3::Zero();          // base velocity in the body frame
+  Mat3 covariance = Mat3::Identity();    // R of the update
+  double sigma = 0.0;                    // current adaptive sigma
+  double spread = 0.0;                   // weighted spread of the feet's velocities
+  int stance_legs = 0;                   // feet that voted
+  std::array<bool, kMaxLegs> used{};     // foot voted this tick
+  std::array<bool, kMaxLegs> slipped{};  // foot was dropped by the slip gate
 };
 
 class LegOdometry {

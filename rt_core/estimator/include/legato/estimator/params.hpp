@@ -6,10 +6,10 @@ namespace legato {
 
 /// IMU noise as continuous-time densities (the numbers on a data sheet or an Allan fit).
 struct ImuNoiseParams {
-  double gyro_noise_density = 8.7e-5;   // rad/s/sqrt(Hz)   (angle random walk)
-  double accel_noise_density = 9.8e-4;  // m/s^2/sqrt(Hz)   (velocity random walk)
-  double gyro_bias_random_walk = 1e-6;  // rad/s^2/sqrt(Hz)
-  double accel_bias_random_walk = 1e-5; // m/s^3/sqrt(Hz)
+  double gyro_noise_density = 8.7e-5;    // rad/s/sqrt(Hz)   (angle random walk)
+  double accel_noise_density = 9.8e-4;   // m/s^2/sqrt(Hz)   (velocity random walk)
+  double gyro_bias_random_walk = 1e-6;   // rad/s^2/sqrt(Hz)
+  double accel_bias_random_walk = 1e-5;  // m/s^3/sqrt(Hz)
 };
 
 enum class BiasMode {
@@ -22,40 +22,40 @@ struct InitParams {
   double max_gyro_std = 0.02;          // rad/s: above this the window is not stationary
   double max_accel_std = 0.3;          // m/s^2
   // Initial 1-sigma uncertainties.
-  double sigma_position = 1e-3;        // m
-  double sigma_velocity = 0.05;        // m/s
-  double sigma_roll_pitch = 0.01;      // rad
-  double sigma_yaw = 1e-3;             // rad (yaw is defined by the start, so small)
-  double sigma_accel_bias = 0.02;      // m/s^2
-  double sigma_gyro_bias = 1e-3;       // rad/s
+  double sigma_position = 1e-3;    // m
+  double sigma_velocity = 0.05;    // m/s
+  double sigma_roll_pitch = 0.01;  // rad
+  double sigma_yaw = 1e-3;         // rad (yaw is defined by the start, so small)
+  double sigma_accel_bias = 0.02;  // m/s^2
+  double sigma_gyro_bias = 1e-3;   // rad/s
 };
 
 enum class ContactModel {
-  kLogistic,       // p = sigma(beta0 + beta1 * f_z)           (Camurri et al., RA-L 2017)
-  kSchmittTrigger, // p in {0, 1} with hysteresis between two force thresholds
+  kLogistic,        // p = sigma(beta0 + beta1 * f_z)           (Camurri et al., RA-L 2017)
+  kSchmittTrigger,  // p in {0, 1} with hysteresis between two force thresholds
 };
 
 struct ContactParams {
   ContactModel model = ContactModel::kLogistic;
-  double beta0 = -6.0;            // logistic offset
-  double beta1 = 0.06;            // 1/N: p = 0.5 at f_z = -beta0/beta1 = 100 N
-  double schmitt_low_n = 60.0;    // N: contact lost below
-  double schmitt_high_n = 140.0;  // N: contact made above
+  double beta0 = -6.0;                 // logistic offset
+  double beta1 = 0.06;                 // 1/N: p = 0.5 at f_z = -beta0/beta1 = 100 N
+  double schmitt_low_n = 60.0;         // N: contact lost below
+  double schmitt_high_n = 140.0;       // N: contact made above
   double impact_force_rate = 40000.0;  // N/s: |d f_z / dt| above this marks an impact
-  double impact_hold_s = 0.03;    // an impact keeps its flag this long
+  double impact_hold_s = 0.03;         // an impact keeps its flag this long
 };
 
 struct LegOdometryParams {
-  double sigma0 = 0.02;              // m/s: nominal 1-sigma of the base velocity measurement
-  double alpha = 0.9;                // smoothing of the adaptive sigma (per tick)
-  double beta = 0.5;                 // share of sigma0 in the target sigma
-  double impact_sigma = 0.1;         // m/s added while a stance foot has an impact
-  double spread_gain = 1.0;          // multiplies the weighted spread of the feet's velocities
-  double joint_velocity_noise = 0.01;// rad/s: 1-sigma of each joint velocity
+  double sigma0 = 0.02;                  // m/s: nominal 1-sigma of the base velocity measurement
+  double alpha = 0.9;                    // smoothing of the adaptive sigma (per tick)
+  double beta = 0.5;                     // share of sigma0 in the target sigma
+  double impact_sigma = 0.1;             // m/s added while a stance foot has an impact
+  double spread_gain = 1.0;              // multiplies the weighted spread of the feet's velocities
+  double joint_velocity_noise = 0.01;    // rad/s: 1-sigma of each joint velocity
   double min_contact_probability = 0.2;  // feet below this do not vote
   int min_stance_legs = 1;
-  double max_speed = 3.0;            // m/s: larger combined velocities are refused
-  double slip_gate = 0.2;            // m/s: a foot this far from the consensus is dropped
+  double max_speed = 3.0;  // m/s: larger combined velocities are refused
+  double slip_gate = 0.2;  // m/s: a foot this far from the consensus is dropped
 };
 
 struct GatingParams {

@@ -8,8 +8,8 @@
 namespace legato {
 
 struct ImuSample {
-  TimeNs time_ns = 0;        // sample time (CLOCK_MONOTONIC of the control computer)
-  Vec3 angular_rate = Vec3::Zero();  // rad/s, IMU frame, raw (biases not removed)
+  TimeNs time_ns = 0;                  // sample time (CLOCK_MONOTONIC of the control computer)
+  Vec3 angular_rate = Vec3::Zero();    // rad/s, IMU frame, raw (biases not removed)
   Vec3 specific_force = Vec3::Zero();  // m/s^2, IMU frame, raw (reads +g up when at rest)
 };
 

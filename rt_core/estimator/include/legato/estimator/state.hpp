@@ -17,11 +17,11 @@ using ErrorVec = Eigen::Matrix<double, kStateDim, 1>;
 using Covariance = Eigen::Matrix<double, kStateDim, kStateDim>;
 
 struct NominalState {
-  Vec3 position = Vec3::Zero();      // x_w_b
-  Vec3 velocity = Vec3::Zero();      // xdot_b_b
+  Vec3 position = Vec3::Zero();         // x_w_b
+  Vec3 velocity = Vec3::Zero();         // xdot_b_b
   Quat orientation = Quat::Identity();  // theta_w_b
-  Vec3 accel_bias = Vec3::Zero();    // b_a
-  Vec3 gyro_bias = Vec3::Zero();     // b_w
+  Vec3 accel_bias = Vec3::Zero();       // b_a
+  Vec3 gyro_bias = Vec3::Zero();        // b_w
 };
 
 /// A state with its covariance at a time: what the filter holds and what it publishes.

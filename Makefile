@@ -1,0 +1,49 @@
+# Thin wrapper over the CMake presets. The two commands a new user types:
+#   make demo   set up, build, run the main job (the simulated robot through the estimator)
+#   make test   set up, build, run every test (release, ASan+UBSan, aarch64 under qemu-user)
+JOBS ?= 2
+DEMO_SECONDS ?= 300
+OUT ?= out/demo
+
+.PHONY: all setup build demo test test-release test-asan test-aarch64 lint format bench clean
+
+all: build
+
+setup:
+	bash scripts/setup.sh
+
+build-%:
+	cmake --preset $* >/dev/null
+	cmake --build --preset $* -j $(JOBS)
+
+build: setup build-release
+
+demo: setup build-release
+	mkdir -p $(OUT)
+	./build/release/bin/legato-sim run --scenario stand-walk --duration $(DEMO_SECONDS) --imu both \
+	  --json $(OUT)/results.json | tee $(OUT)/report.md
+
+test: setup test-release test-asan test-aarch64 lint
+	@echo "make test: release, asan, aarch64 and lint all passed"
+
+test-release: build-release
+	ctest --preset release
+
+test-asan: build-asan
+	ctest --preset asan
+
+test-aarch64: build-aarch64
+	ctest --preset aarch64
+
+# Formatting and static analysis of the project's own sources.
+lint: build-release
+	bash scripts/lint.sh
+
+format:
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+bench: setup build-release
+	./build/release/bin/legato-bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+clean:
+	rm -rf build out

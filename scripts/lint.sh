@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# clang-format check and clang-tidy (configs at the top of the repo) on every tracked C++ source.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+files=$(git ls-files '*.cpp' '*.hpp')
+if ! clang-format --dry-run --Werror $files; then
+  echo "lint: formatting differs from .clang-format (run 'make format')" >&2
+  exit 1
+fi
+# Translation units of the libraries and tools (tests and benchmarks follow the same headers).
+sources=$(git ls-files '*/src/*.cpp' '*/tools/*.cpp' '*/cli/*.cpp')
+clang-tidy -p build/release --quiet $sources
+echo "lint: clang-format and clang-tidy clean"
