@@ -179,5 +179,13 @@ estimator:
   gating:                        # chi-squared gates on the Mahalanobis distance squared
     chi2_1dof: 10.83                 # 99.9 % quantile, 1 degree of freedom
     chi2_3dof: 16.27                 # 99.9 % quantile, 3 degrees of freedom
+    chi2_4dof: 18.47                 # 99.9 % quantile, 4 degrees of freedom (AICP position + yaw)
     chi2_6dof: 22.46                 # 99.9 % quantile, 6 degrees of freedom
     max_consecutive_refusals: 50     # leg odometry refused this often in a row: forced update
+
+  corrections:                   # delayed VO / AICP corrections, bounded re-filtering (Fig. 6)
+    max_refilter_steps_per_tick: 8   # B: history entries re-filtered per tick; catch-up of a
+                                     # correction d ticks old takes d / (B - 1) ticks
+    future_tolerance_s: 0.05         # s, capture times later than the newest tick by more: refused
+    max_in_flight: 64                # corrections held in the history at once
+    aicp_fusion: position_orientation  # position_orientation (6 dof) | position_yaw (4 dof)

@@ -86,9 +86,28 @@ void read_leg_odometry(const MapReader& m, LegOdometryParams& p, int num_legs) {
 void read_gating(const MapReader& m, GatingParams& p) {
   p.chi2_1dof = m.number_or("chi2_1dof", p.chi2_1dof, Bound::kPositive);
   p.chi2_3dof = m.number_or("chi2_3dof", p.chi2_3dof, Bound::kPositive);
+  p.chi2_4dof = m.number_or("chi2_4dof", p.chi2_4dof, Bound::kPositive);
   p.chi2_6dof = m.number_or("chi2_6dof", p.chi2_6dof, Bound::kPositive);
   if (auto v = m.find("max_consecutive_refusals")) {
     p.max_consecutive_refusals = read_int_in(*v, 0, 1'000'000'000, ">= 0");
+  }
+}
+
+void read_corrections(const MapReader& m, CorrectionParams& p) {
+  if (auto v = m.find("max_refilter_steps_per_tick")) {
+    p.max_refilter_steps_per_tick = read_int_in(*v, 2, 1'000'000'000, ">= 2 (catch-up needs B > 1)");
+  }
+  p.future_tolerance_s = m.number_or("future_tolerance_s", p.future_tolerance_s, Bound::kNonNegative);
+  if (auto v = m.find("max_in_flight")) p.max_in_flight = read_int_in(*v, 1, 4096, "in 1..4096");
+  if (auto v = m.find("aicp_fusion")) {
+    const std::string mode = v->string();
+    if (mode == "position_orientation") {
+      p.aicp_fusion = AicpFusion::kPositionOrientation;
+    } else if (mode == "position_yaw") {
+      p.aicp_fusion = AicpFusion::kPositionYaw;
+    } else {
+      v->fail("must be 'position_orientation' or 'position_yaw' (got '" + mode + "')");
+    }
   }
 }
 
@@ -133,8 +152,12 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
                                       "min_stance_legs", "max_speed", "slip_gate"}),
       p.leg_odometry, robot.num_legs);
   read_gating(
-      m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_6dof", "max_consecutive_refusals"}),
+      m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof",
+                                "max_consecutive_refusals"}),
       p.gating);
+  read_corrections(m.optional_map("corrections", {"max_refilter_steps_per_tick", "future_tolerance_s",
+                                                  "max_in_flight", "aicp_fusion"}),
+                   p.corrections);
   return p;
 }
 

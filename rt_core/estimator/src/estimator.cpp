@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "legato/estimator/ekf_update.hpp"
+#include "legato/estimator/correction_models.hpp"
 #include "legato/estimator/kinematics.hpp"
 
 namespace legato {
@@ -21,6 +21,12 @@ Covariance initial_covariance(const InitParams& p) {
   return d.asDiagonal();
 }
 
+std::int64_t history_capacity(const EstimatorParams& p) {
+  return static_cast<std::int64_t>(std::ceil(p.history_span_s / p.nominal_dt_s)) + 1;
+}
+
+double seconds_between(TimeNs a, TimeNs b) { return static_cast<double>(b - a) * kNsToS; }
+
 }  // namespace
 
 Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
@@ -33,7 +39,10 @@ Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
       base_origin_in_imu_(-(model.R_base_imu.transpose() * model.t_base_imu)),
       initializer_(params.init),
       contact_(params.contact),
-      leg_odometry_(params.leg_odometry) {
+      leg_odometry_(params.leg_odometry),
+      history_(history_capacity(params)),
+      pool_(params.corrections.max_in_flight),
+      recent_ids_(4 * params.corrections.max_in_flight) {
   filter_.P = initial_covariance(params_.init);
 }
 
@@ -41,8 +50,100 @@ void Estimator::start_at(const FilterState& state) {
   filter_ = state;
   status_ = EstimatorStatus::kRunning;
   have_last_imu_ = false;
+  gyro_bias_reference_ = state.x.gyro_bias;
+  head_step_kind_ = StepKind::kAnchor;
+  history_.clear();
+  refiltering_ = false;
   predicted_ = to_base(filter_, 0);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The steps of one history entry (shared by the live tick and re-filtering).
+
+void Estimator::integrate(FilterState& s, const Vec3& gyro0, const Vec3& accel0, const Vec3& gyro1,
+                          const Vec3& accel1, double dt) const {
+  // Mean bias-corrected rates over [t_{k-1}, t_k] (trapezoid of the two samples).
+  ImuStepInput u;
+  u.dt = dt;
+  u.angular_rate = 0.5 * (gyro0 + gyro1) - s.x.gyro_bias;
+  u.specific_force = 0.5 * (accel0 + accel1) - s.x.accel_bias;
+  const bool estimate_biases = params_.bias_mode == BiasMode::kEstimate;
+  propagate_covariance(s.P, s.x, u, gravity_world_, params_.imu, estimate_biases);
+  propagate_nominal(s.x, u, gravity_world_);
+  s.angular_velocity = gyro1 - s.x.gyro_bias;
+}
+
+UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& in,
+                                            std::int32_t& consecutive, bool count) {
+  if (!in.lo_valid) return UpdateOutcome::kApplied;
+  Mat3 R;
+  R << in.lo_cov[0], in.lo_cov[1], in.lo_cov[2], in.lo_cov[1], in.lo_cov[3], in.lo_cov[4],
+      in.lo_cov[2], in.lo_cov[4], in.lo_cov[5];
+  // The measurement was formed with the gyro less the start-up bias; with the state's bias the
+  // term w x x_f changes by (b_hat - b_ref) x mean foot position.
+  const Vec3 v_meas = in.lo_velocity + (s.x.gyro_bias - gyro_bias_reference_).cross(in.lo_mean_foot);
+  const bool force = consecutive >= params_.gating.max_consecutive_refusals;
+  const UpdateReport rep = update_selected_block<3>(s.x, s.P, Vec3(v_meas - s.x.velocity), R, kVel,
+                                                    params_.gating.chi2_3dof,
+                                                    params_.bias_mode == BiasMode::kHold, force);
+  switch (rep.outcome) {
+    case UpdateOutcome::kApplied:
+      if (count) ++counters_.lo_updates;
+      if (count && force) ++counters_.lo_forced;
+      consecutive = 0;
+      break;
+    case UpdateOutcome::kGated:
+      if (count) ++counters_.lo_gated;
+      ++consecutive;
+      break;
+    case UpdateOutcome::kNotPositiveDefinite:
+      if (count) ++counters_.lo_not_positive_definite;
+      break;
+  }
+  s.angular_velocity = in.gyro - s.x.gyro_bias;
+  return rep.outcome;
+}
+
+void Estimator::apply_corrections(std::int64_t seq, FilterState& s) {
+  const ImuMounting mount{R_base_imu_, t_base_imu_};
+  for (std::int16_t i = history_.at(seq).first_correction; i >= 0; i = pool_.at(i).next) {
+    StoredCorrection& sc = pool_.at(i);
+    UpdateReport rep;
+    if (sc.c.source == CorrectionSource::kAicp) {
+      rep = apply_aicp(s, sc.c, mount, params_);
+    } else {
+      NominalState start;
+      if (!state_at(sc.c.t_start_ns, start)) continue;  // checked at attach; ring overrun only
+      rep = apply_visual_odometry(s, sc.c, start, mount, params_);
+    }
+    if (!sc.evaluated) {
+      sc.evaluated = true;
+      if (rep.outcome == UpdateOutcome::kApplied) ++counters_.corrections_applied;
+      else ++counters_.corrections_gated;
+    }
+  }
+  s.angular_velocity = history_.at(seq).gyro - s.x.gyro_bias;
+}
+
+bool Estimator::state_at(TimeNs t, NominalState& out) const {
+  const std::int64_t b = history_.first_at_or_after(t);
+  if (b < 0) return false;
+  FilterState sb;
+  load_posterior(history_.at(b), sb);
+  if (history_.at(b).time_ns == t) {
+    out = sb.x;
+    return true;
+  }
+  if (b <= history_.oldest()) return false;
+  FilterState sa;
+  load_posterior(history_.at(b - 1), sa);
+  const double a = seconds_between(sa.time_ns, t) / seconds_between(sa.time_ns, sb.time_ns);
+  out = interpolate(sa.x, sb.x, a);
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The live tick.
 
 void Estimator::predict(const ImuSample& imu) {
   ++counters_.ticks;
@@ -57,10 +158,12 @@ void Estimator::predict(const ImuSample& imu) {
     have_last_imu_ = true;
     if (status_ == EstimatorStatus::kInitialising) initializer_.add(imu);
     filter_.time_ns = imu.time_ns;
+    filter_.angular_velocity = imu.angular_rate - filter_.x.gyro_bias;
+    head_step_kind_ = StepKind::kAnchor;
     predicted_ = to_base(filter_, 0);
     return;
   }
-  const double dt = static_cast<double>(imu.time_ns - last_imu_.time_ns) * kNsToS;
+  const double dt = seconds_between(last_imu_.time_ns, imu.time_ns);
   if (!(dt > 0.0)) {
     ++counters_.imu_refused_not_monotonic;
     predicted_.flags |= kFlagImuRefused;
@@ -71,6 +174,8 @@ void Estimator::predict(const ImuSample& imu) {
     ++counters_.imu_gap_too_long;
     last_imu_ = imu;
     filter_.time_ns = imu.time_ns;
+    filter_.angular_velocity = imu.angular_rate - filter_.x.gyro_bias;
+    head_step_kind_ = StepKind::kAnchor;
     predicted_ = to_base(filter_, kFlagImuGap);
     return;
   }
@@ -90,17 +195,12 @@ void Estimator::predict(const ImuSample& imu) {
     return;
   }
 
-  // Mean bias-corrected rates over [t_{k-1}, t_k] (trapezoid of the two samples).
-  ImuStepInput u;
-  u.dt = dt;
-  u.angular_rate = 0.5 * (last_imu_.angular_rate + imu.angular_rate) - filter_.x.gyro_bias;
-  u.specific_force = 0.5 * (last_imu_.specific_force + imu.specific_force) - filter_.x.accel_bias;
-  const bool estimate_biases = params_.bias_mode == BiasMode::kEstimate;
-  propagate_covariance(filter_.P, filter_.x, u, gravity_world_, params_.imu, estimate_biases);
-  propagate_nominal(filter_.x, u, gravity_world_);
+  integrate(filter_, last_imu_.angular_rate, last_imu_.specific_force, imu.angular_rate,
+            imu.specific_force, dt);
   filter_.time_ns = imu.time_ns;
-  filter_.angular_velocity = imu.angular_rate - filter_.x.gyro_bias;
   last_imu_ = imu;
+  head_step_kind_ = StepKind::kIntegrated;
+  ++tick_filter_steps_;
 
   if (last_lo_.refusal != LegOdometryRefusal::kNone) flags |= kFlagNoLegOdometry;
   if (consecutive_lo_refusals_ > 0) flags |= kFlagLegOdometryGated;
@@ -108,8 +208,10 @@ void Estimator::predict(const ImuSample& imu) {
 }
 
 void Estimator::observe_feet(const JointSample& joints, double dt) {
-  const Mat3 R_wi = filter_.x.orientation.toRotationMatrix();
-  const Vec3 g_base = R_base_imu_ * (R_wi.transpose() * gravity_world_);
+  // Gravity and the contact force are taken in the base frame (z up when the base is level), not
+  // through the estimated attitude: the leg-odometry measurement then depends on the inputs only,
+  // so re-filtering reproduces it exactly. (A 15 deg tilt changes f_z by 3 %.)
+  const Vec3 g_base(0.0, 0.0, -params_.gravity);
   const Mat3 R_ib = R_base_imu_.transpose();
   const double qd_var =
       params_.leg_odometry.joint_velocity_noise * params_.leg_odometry.joint_velocity_noise;
@@ -141,7 +243,7 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
     LegJointVec tau_g;
     leg_kinematics_and_gravity_torque(leg, q, g_base, kin, tau_g);
     const Vec3 f_base = ground_reaction_force(kin.foot_jacobian, tau, tau_g, n);
-    const double force_z = (R_wi * (R_ib * f_base)).z();
+    const double force_z = f_base.z();
     f.contact = contact_.update(l, force_z, dt);
     if (f.contact.impact && !impact_active_[lu]) ++counters_.impacts;
     impact_active_[lu] = f.contact.impact;
@@ -156,47 +258,48 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
 }
 
 void Estimator::update_leg_odometry(const JointSample& joints) {
-  double dt = static_cast<double>(joints.time_ns - last_joint_time_ns_) * kNsToS;
+  double dt = seconds_between(last_joint_time_ns_, joints.time_ns);
   if (!(dt > 0.0) || dt > params_.max_dt_s) dt = params_.nominal_dt_s;
   last_joint_time_ns_ = joints.time_ns;
   observe_feet(joints, dt);
 
   const double gyro_var =
       params_.imu.gyro_noise_density * params_.imu.gyro_noise_density / params_.nominal_dt_s;
-  last_lo_ = leg_odometry_.measure(feet_, model_.num_legs, filter_.angular_velocity, gyro_var,
-                                   filter_.x.velocity);
+  last_lo_ = leg_odometry_.measure(feet_, model_.num_legs,
+                                   last_imu_.angular_rate - gyro_bias_reference_, gyro_var);
   for (int l = 0; l < model_.num_legs; ++l) {
     if (last_lo_.slipped[static_cast<std::size_t>(l)]) ++counters_.feet_slip_rejected;
   }
   switch (last_lo_.refusal) {
-    case LegOdometryRefusal::kTooFewStanceLegs:
-      ++counters_.lo_too_few_stance_legs;
-      return;
-    case LegOdometryRefusal::kTooFast:
-      ++counters_.lo_too_fast;
-      return;
-    default:
-      break;
+    case LegOdometryRefusal::kTooFewStanceLegs: ++counters_.lo_too_few_stance_legs; break;
+    case LegOdometryRefusal::kTooFast: ++counters_.lo_too_fast; break;
+    default: break;
   }
+}
 
-  const Vec3 residual = last_lo_.velocity - filter_.x.velocity;
-  const bool force = consecutive_lo_refusals_ >= params_.gating.max_consecutive_refusals;
-  const UpdateReport rep = update_selected_block<3>(
-      filter_.x, filter_.P, residual, last_lo_.covariance, kVel, params_.gating.chi2_3dof,
-      params_.bias_mode == BiasMode::kHold, force);
-  switch (rep.outcome) {
-    case UpdateOutcome::kApplied:
-      ++counters_.lo_updates;
-      if (force) ++counters_.lo_forced;
-      consecutive_lo_refusals_ = 0;
-      break;
-    case UpdateOutcome::kGated:
-      ++counters_.lo_gated;
-      ++consecutive_lo_refusals_;
-      break;
-    case UpdateOutcome::kNotPositiveDefinite:
-      ++counters_.lo_not_positive_definite;
-      break;
+void Estimator::record_head() {
+  // The inputs of this tick, then the leg-odometry update, then the posterior: exactly what
+  // replay_entry() recomputes.
+  if (HistoryEntry* old = history_.about_to_be_overwritten(); old && old->first_correction >= 0) {
+    pool_.release_chain(old->first_correction);
+  }
+  HistoryEntry& e = history_.push();
+  e.kind = history_.head() == history_.oldest() ? StepKind::kAnchor : head_step_kind_;
+  e.gyro = last_imu_.angular_rate;
+  e.accel = last_imu_.specific_force;
+  e.lo_valid = last_lo_.valid;
+  if (last_lo_.valid) {
+    e.lo_velocity = last_lo_.velocity;
+    e.lo_mean_foot = last_lo_.mean_foot_position;
+    const Mat3& R = last_lo_.covariance;
+    e.lo_cov = {R(0, 0), R(0, 1), R(0, 2), R(1, 1), R(1, 2), R(2, 2)};
+  }
+  apply_leg_odometry(filter_, e, consecutive_lo_refusals_, true);
+  store_posterior(filter_, e);
+  e.consecutive_lo_refusals = consecutive_lo_refusals_;
+  if (refiltering_ && cursor_ < history_.oldest() + 1) {
+    ++counters_.refilter_overruns;
+    cursor_ = history_.oldest() + 1;
   }
 }
 
@@ -209,6 +312,7 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   filter_.x.gyro_bias = r.gyro_bias;
   filter_.P = initial_covariance(params_.init);
   filter_.angular_velocity = last_imu_.angular_rate - r.gyro_bias;
+  gyro_bias_reference_ = r.gyro_bias;
 
   // World frame: x, y and yaw at the base's start; z = 0 on the ground under the stance feet.
   const Mat3 R_wi = r.orientation.toRotationMatrix();
@@ -226,12 +330,108 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   if (n > 0) p_wi.z() -= z_sum / n;
   filter_.x.position = p_wi;
   status_ = EstimatorStatus::kRunning;
+  head_step_kind_ = StepKind::kAnchor;
   predicted_ = to_base(filter_, 0);
 }
 
-AttachResult Estimator::attach_correction(const Correction& /*correction*/) {
-  ++counters_.corrections_refused_unsupported;
-  return AttachResult::kUnsupported;
+// ---------------------------------------------------------------------------------------------
+// Delayed corrections and bounded re-filtering (paper Fig. 6).
+
+AttachResult Estimator::attach_correction(const Correction& c) {
+  if (status_ != EstimatorStatus::kRunning || history_.empty()) {
+    ++counters_.corrections_refused_not_running;
+    return AttachResult::kNotRunning;
+  }
+  const bool is_vo = c.source == CorrectionSource::kVisualOdometry;
+  const bool known_source = is_vo || c.source == CorrectionSource::kAicp;
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(c.covariance);
+  if (!known_source || !c.translation.allFinite() || !c.rotation.coeffs().allFinite() ||
+      std::abs(c.rotation.norm() - 1.0) > 1e-6 || !c.covariance.allFinite() ||
+      llt.info() != Eigen::Success || (is_vo && !(c.t_start_ns < c.t_end_ns))) {
+    ++counters_.corrections_refused_invalid;
+    return AttachResult::kInvalid;
+  }
+  if (recent_ids_.contains(c.source, c.sequence)) {
+    ++counters_.corrections_refused_duplicate;
+    return AttachResult::kDuplicate;
+  }
+  const TimeNs head_time = history_.at(history_.head()).time_ns;
+  const auto tolerance_ns = static_cast<TimeNs>(params_.corrections.future_tolerance_s * 1e9);
+  if (c.t_end_ns > head_time + tolerance_ns) {
+    ++counters_.corrections_refused_in_future;
+    return AttachResult::kInFuture;
+  }
+  std::int64_t seq = history_.first_at_or_after(c.t_end_ns);
+  if (seq < 0) seq = history_.head();  // within the tolerance after the newest tick
+  const TimeNs oldest_time = history_.at(history_.oldest()).time_ns;
+  if (seq <= history_.oldest() || (is_vo && c.t_start_ns < oldest_time)) {
+    ++counters_.corrections_refused_too_old;
+    return AttachResult::kTooOld;
+  }
+  const std::int16_t slot = pool_.allocate();
+  if (slot < 0) {
+    ++counters_.corrections_refused_pool_full;
+    return AttachResult::kPoolFull;
+  }
+  StoredCorrection& sc = pool_.at(slot);
+  sc.c = c;
+  // Insert sorted by (capture time, source, sequence): the order of application at one entry
+  // does not depend on the order of arrival.
+  auto before = [&](const Correction& a, const Correction& b) {
+    if (a.t_end_ns != b.t_end_ns) return a.t_end_ns < b.t_end_ns;
+    if (a.source != b.source) return a.source < b.source;
+    return a.sequence < b.sequence;
+  };
+  std::int16_t* link = &history_.at(seq).first_correction;
+  while (*link >= 0 && before(pool_.at(*link).c, c)) link = &pool_.at(*link).next;
+  sc.next = *link;
+  *link = slot;
+  recent_ids_.insert(c.source, c.sequence);
+  ++counters_.corrections_attached;
+
+  if (!refiltering_) {
+    refiltering_ = true;
+    cursor_ = seq;
+  } else if (seq < cursor_) {
+    ++counters_.refilter_restarts;
+    cursor_ = seq;
+  }
+  return AttachResult::kAttached;
+}
+
+void Estimator::replay_entry(std::int64_t seq) {
+  const HistoryEntry& prev = history_.at(seq - 1);
+  HistoryEntry& e = history_.at(seq);
+  FilterState s;
+  load_posterior(prev, s);
+  std::int32_t consecutive = prev.consecutive_lo_refusals;
+  if (e.kind == StepKind::kIntegrated) {
+    integrate(s, prev.gyro, prev.accel, e.gyro, e.accel, seconds_between(prev.time_ns, e.time_ns));
+  } else {
+    s.angular_velocity = e.gyro - s.x.gyro_bias;
+  }
+  s.time_ns = e.time_ns;
+  apply_leg_odometry(s, e, consecutive, false);
+  apply_corrections(seq, s);
+  store_posterior(s, e);
+  e.consecutive_lo_refusals = consecutive;
+}
+
+void Estimator::refilter(int budget) {
+  if (!refiltering_) return;
+  int steps = 0;
+  while (cursor_ <= history_.head() && steps < budget) {
+    replay_entry(cursor_++);
+    ++steps;
+  }
+  tick_filter_steps_ += steps;
+  if (cursor_ > history_.head()) {
+    // Caught up: the head adopts the re-filtered state (the green trajectory is overwritten).
+    const HistoryEntry& head = history_.at(history_.head());
+    load_posterior(head, filter_);
+    consecutive_lo_refusals_ = head.consecutive_lo_refusals;
+    refiltering_ = false;
+  }
 }
 
 BaseStateEstimate Estimator::to_base(const FilterState& s, std::uint32_t flags) const {

@@ -25,7 +25,7 @@ double median(std::array<double, kMaxLegs + 1> v, int n) {
 
 LegOdometryMeasurement LegOdometry::measure(const std::array<FootObservation, kMaxLegs>& feet,
                                             int num_legs, const Vec3& angular_rate,
-                                            double gyro_variance, const Vec3& prior_velocity) {
+                                            double gyro_variance) {
   LegOdometryMeasurement m;
   const Mat3 W = skew(angular_rate);
 
@@ -43,7 +43,7 @@ LegOdometryMeasurement LegOdometry::measure(const std::array<FootObservation, kM
     ++n_voting;
   }
 
-  // Slip rejection: component-wise median of the voting feet and the prior is the consensus.
+  // Slip rejection: component-wise median of the voting feet and the previous measurement.
   if (n_voting > 0) {
     Vec3 consensus;
     for (int axis = 0; axis < 3; ++axis) {
@@ -53,7 +53,7 @@ LegOdometryMeasurement LegOdometry::measure(const std::array<FootObservation, kM
         const auto lu = static_cast<std::size_t>(l);
         if (voting[lu]) vals[static_cast<std::size_t>(n++)] = v_foot[lu][axis];
       }
-      vals[static_cast<std::size_t>(n++)] = prior_velocity[axis];
+      if (has_last_velocity_) vals[static_cast<std::size_t>(n++)] = last_velocity_[axis];
       consensus[axis] = median(vals, n);
     }
     for (int l = 0; l < num_legs; ++l) {
@@ -120,6 +120,9 @@ LegOdometryMeasurement LegOdometry::measure(const std::array<FootObservation, kM
   }
   m.valid = true;
   m.velocity = v;
+  m.mean_foot_position = mean_position;
+  last_velocity_ = v;
+  has_last_velocity_ = true;
   m.covariance = cov + (sigma_ * sigma_) * Mat3::Identity();
   return m;
 }

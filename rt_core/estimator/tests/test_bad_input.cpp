@@ -125,14 +125,5 @@ TEST(BadInput, AllLegsStalePredictsOnImuAlone) {
   EXPECT_LT((f.est.posterior_estimate().velocity - f.last.truth.velocity_base).norm(), 0.05);
 }
 
-TEST(BadInput, CorrectionsAreRefusedUntilTheHistoryExists) {
-  Fixture f;
-  const FilterState before = f.est.posterior();
-  Correction c;
-  EXPECT_EQ(f.est.attach_correction(c), AttachResult::kUnsupported);
-  EXPECT_EQ(f.est.counters().corrections_refused_unsupported, 1u);
-  expect_same_state(f.est.posterior(), before);
-}
-
 }  // namespace
 }  // namespace legato

@@ -26,7 +26,7 @@ TEST(LegOdometry, RecoversBaseVelocityFromFixedFeet) {
   LegOdometryParams p;
   LegOdometry lo(p);
   const Vec3 v(0.4, -0.1, 0.05), w(0.1, -0.2, 0.5);
-  const auto m = lo.measure(four_feet(v, w), 4, w, 0.0, v);
+  const auto m = lo.measure(four_feet(v, w), 4, w, 0.0);
   ASSERT_TRUE(m.valid);
   EXPECT_LT((m.velocity - v).norm(), 1e-15);
   EXPECT_EQ(m.stance_legs, 4);
@@ -41,7 +41,7 @@ TEST(LegOdometry, WeightsAreContactProbabilities) {
   auto feet = four_feet(v, w);
   feet[0].velocity += Vec3(-0.3, 0, 0);  // this foot reads 0.3 m/s more
   feet[0].contact.probability = 0.5;
-  const auto m = lo.measure(feet, 4, w, 0.0, v);
+  const auto m = lo.measure(feet, 4, w, 0.0);
   ASSERT_TRUE(m.valid);
   EXPECT_NEAR(m.velocity.x(), 0.4 + 0.3 * 0.5 / 3.5, 1e-12);
 }
@@ -52,7 +52,7 @@ TEST(LegOdometry, SlippingFootIsDroppedAndCounted) {
   const Vec3 v(0.4, 0.0, 0.0), w = Vec3::Zero();
   auto feet = four_feet(v, w);
   feet[2].velocity += Vec3(0.5, 0.0, 0.0);  // foot sliding back at 0.5 m/s
-  const auto m = lo.measure(feet, 4, w, 0.0, v);
+  const auto m = lo.measure(feet, 4, w, 0.0);
   ASSERT_TRUE(m.valid);
   EXPECT_TRUE(m.slipped[2]);
   EXPECT_FALSE(m.used[2]);
@@ -60,16 +60,17 @@ TEST(LegOdometry, SlippingFootIsDroppedAndCounted) {
   EXPECT_LT((m.velocity - v).norm(), 1e-15);
 }
 
-TEST(LegOdometry, TwoStanceFeetAndPriorOutvoteASlip) {
-  // Trot: two feet in stance; one slips. The prior breaks the tie.
+TEST(LegOdometry, TwoStanceFeetAndPreviousMeasurementOutvoteASlip) {
+  // Trot: two feet in stance; one slips. The previous measurement breaks the tie.
   LegOdometryParams p;
   LegOdometry lo(p);
   const Vec3 v(0.4, 0.0, 0.0), w = Vec3::Zero();
   auto feet = four_feet(v, w);
+  ASSERT_TRUE(lo.measure(feet, 4, w, 0.0).valid);  // a clean tick first
   feet[1].valid = false;
   feet[2].valid = false;
   feet[3].velocity += Vec3(0.0, -0.4, 0.0);
-  const auto m = lo.measure(feet, 4, w, 0.0, v);
+  const auto m = lo.measure(feet, 4, w, 0.0);
   ASSERT_TRUE(m.valid);
   EXPECT_TRUE(m.slipped[3]);
   EXPECT_LT((m.velocity - v).norm(), 1e-15);
@@ -80,14 +81,14 @@ TEST(LegOdometry, AdaptiveSigmaGrowsWithImpactsAndRelaxes) {
   LegOdometry lo(p);
   const Vec3 v = Vec3::Zero(), w = Vec3::Zero();
   auto feet = four_feet(v, w);
-  EXPECT_NEAR(lo.measure(feet, 4, w, 0.0, v).sigma, p.sigma0, 1e-15);
+  EXPECT_NEAR(lo.measure(feet, 4, w, 0.0).sigma, p.sigma0, 1e-15);
   feet[0].contact.impact = true;
   double s = 0.0;
-  for (int k = 0; k < 300; ++k) s = lo.measure(feet, 4, w, 0.0, v).sigma;
+  for (int k = 0; k < 300; ++k) s = lo.measure(feet, 4, w, 0.0).sigma;
   // Converges to beta sigma0 + (1 - beta)(sigma0 + impact_sigma).
   EXPECT_NEAR(s, p.sigma0 + (1 - p.beta) * p.impact_sigma, 1e-6);
   feet[0].contact.impact = false;
-  for (int k = 0; k < 200; ++k) s = lo.measure(feet, 4, w, 0.0, v).sigma;
+  for (int k = 0; k < 200; ++k) s = lo.measure(feet, 4, w, 0.0).sigma;
   EXPECT_NEAR(s, p.sigma0, 1e-8);
 }
 
@@ -98,10 +99,10 @@ TEST(LegOdometry, RefusesTooFewLegsAndTooFast) {
   const Vec3 w = Vec3::Zero();
   auto feet = four_feet(Vec3::Zero(), w);
   for (int l = 1; l < 4; ++l) feet[static_cast<std::size_t>(l)].contact.probability = 0.1;
-  EXPECT_EQ(lo.measure(feet, 4, w, 0.0, Vec3::Zero()).refusal,
+  EXPECT_EQ(lo.measure(feet, 4, w, 0.0).refusal,
             LegOdometryRefusal::kTooFewStanceLegs);
   const Vec3 fast(5.0, 0, 0);
-  EXPECT_EQ(lo.measure(four_feet(fast, w), 4, w, 0.0, fast).refusal, LegOdometryRefusal::kTooFast);
+  EXPECT_EQ(lo.measure(four_feet(fast, w), 4, w, 0.0).refusal, LegOdometryRefusal::kTooFast);
 }
 
 TEST(LegOdometry, KinematicCovarianceCombinesFeet) {
@@ -110,7 +111,7 @@ TEST(LegOdometry, KinematicCovarianceCombinesFeet) {
   LegOdometry lo(p);
   auto feet = four_feet(Vec3::Zero(), Vec3::Zero());
   for (auto& f : feet) f.velocity_covariance = Mat3::Identity() * 4e-4;
-  const auto m = lo.measure(feet, 4, Vec3::Zero(), 0.0, Vec3::Zero());
+  const auto m = lo.measure(feet, 4, Vec3::Zero(), 0.0);
   EXPECT_NEAR(m.covariance(0, 0), 1e-4 + p.sigma0 * p.sigma0, 1e-15);
 }
 

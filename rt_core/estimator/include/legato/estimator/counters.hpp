@@ -24,8 +24,18 @@ struct EstimatorCounters {
   std::uint64_t lo_not_positive_definite = 0;
   std::uint64_t feet_slip_rejected = 0;
   std::uint64_t impacts = 0;  // rising edges of a foot's impact flag
-  // Exteroceptive corrections (delayed VO / AICP; implemented with the history).
-  std::uint64_t corrections_refused_unsupported = 0;
+  // Exteroceptive corrections (delayed VO / AICP) and re-filtering.
+  std::uint64_t corrections_attached = 0;
+  std::uint64_t corrections_refused_not_running = 0;
+  std::uint64_t corrections_refused_invalid = 0;
+  std::uint64_t corrections_refused_duplicate = 0;
+  std::uint64_t corrections_refused_too_old = 0;
+  std::uint64_t corrections_refused_in_future = 0;
+  std::uint64_t corrections_refused_pool_full = 0;
+  std::uint64_t corrections_applied = 0;  // on their first evaluation
+  std::uint64_t corrections_gated = 0;    // Mahalanobis gate, on their first evaluation
+  std::uint64_t refilter_restarts = 0;    // a correction landed behind the running cursor
+  std::uint64_t refilter_overruns = 0;    // the ring overwrote entries the cursor still needed
 };
 
 }  // namespace legato

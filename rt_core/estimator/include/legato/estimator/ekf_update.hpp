@@ -28,6 +28,7 @@ inline void inject_error(NominalState& x, Covariance& P, const ErrorVec& dx) {
   const Mat3 G = Mat3::Identity() - 0.5 * skew(dtheta);
   P.middleRows<3>(kAtt) = (G * P.middleRows<3>(kAtt)).eval();
   P.middleCols<3>(kAtt) = (P.middleCols<3>(kAtt) * G.transpose()).eval();
+  P.triangularView<Eigen::StrictlyLower>() = P.transpose();  // exactly symmetric again
 }
 
 /// Update with a measurement whose Jacobian selects one contiguous block of the error state:

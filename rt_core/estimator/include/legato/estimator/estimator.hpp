@@ -11,7 +11,12 @@
 #include <array>
 
 #include "legato/estimator/contact_classifier.hpp"
+#include <algorithm>
+
 #include "legato/estimator/correction.hpp"
+#include "legato/estimator/correction_pool.hpp"
+#include "legato/estimator/ekf_update.hpp"
+#include "legato/estimator/history.hpp"
 #include "legato/estimator/counters.hpp"
 #include "legato/estimator/imu_process_model.hpp"
 #include "legato/estimator/leg_odometry.hpp"
@@ -54,23 +59,39 @@ class Estimator {
   /// One tick. Calls publish(const BaseStateEstimate&) with the predicted state before the
   /// leg-odometry update, then applies the update. Returns the predicted state.
   template <typename Publish>
-  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints,
-                                Publish&& publish) {
+  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints, Publish&& publish) {
+    tick_filter_steps_ = 0;
     predict(imu);
     publish(static_cast<const BaseStateEstimate&>(predicted_));
-    if (status_ == EstimatorStatus::kRunning && !(predicted_.flags & kFlagImuRefused)) {
-      update_leg_odometry(joints);
-    } else if (status_ == EstimatorStatus::kInitialising && !(predicted_.flags & kFlagImuRefused)) {
-      finish_initialisation_if_ready(joints);
+    if (!(predicted_.flags & kFlagImuRefused)) {
+      if (status_ == EstimatorStatus::kRunning) {
+        update_leg_odometry(joints);
+        record_head();
+      } else {
+        finish_initialisation_if_ready(joints);
+      }
     }
+    refilter(params_.corrections.max_refilter_steps_per_tick);
+    max_tick_filter_steps_ = std::max(max_tick_filter_steps_, tick_filter_steps_);
     return predicted_;
   }
   const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints) {
     return tick(imu, joints, [](const BaseStateEstimate&) {});
   }
 
-  /// Attach a VO or AICP measurement of the past at its capture time (bounded re-filtering).
+  /// Attach a VO or AICP measurement of the past at its capture time. The history from there on
+  /// is re-filtered at most max_refilter_steps_per_tick entries per tick; the head adopts the
+  /// result when the cursor reaches it. Refusals are counted per reason.
   AttachResult attach_correction(const Correction& correction);
+
+  /// Filter steps (prediction + updates of one history entry) of the last tick, and the most of
+  /// any tick: at most 1 + max_refilter_steps_per_tick.
+  [[nodiscard]] int last_tick_filter_steps() const { return tick_filter_steps_; }
+  [[nodiscard]] int max_tick_filter_steps() const { return max_tick_filter_steps_; }
+  [[nodiscard]] bool refiltering() const { return refiltering_; }
+  [[nodiscard]] const History& history() const { return history_; }
+  /// Memory of one history entry in bytes.
+  [[nodiscard]] static constexpr std::size_t bytes_per_history_entry() { return sizeof(HistoryEntry); }
 
   /// Starts the filter at a given state (tests, replay from a known pose); skips initialisation.
   void start_at(const FilterState& state);
@@ -90,6 +111,16 @@ class Estimator {
  private:
   void predict(const ImuSample& imu);
   void update_leg_odometry(const JointSample& joints);
+  /// The steps shared by the live tick and the re-filtering, so both give the same bits.
+  void integrate(FilterState& s, const Vec3& gyro0, const Vec3& accel0, const Vec3& gyro1,
+                 const Vec3& accel1, double dt) const;
+  UpdateOutcome apply_leg_odometry(FilterState& s, const HistoryEntry& in, std::int32_t& consecutive,
+                                   bool count);
+  void apply_corrections(std::int64_t seq, FilterState& s);
+  void record_head();
+  void replay_entry(std::int64_t seq);
+  void refilter(int budget);
+  bool state_at(TimeNs t, NominalState& out) const;
   void finish_initialisation_if_ready(const JointSample& joints);
   void observe_feet(const JointSample& joints, double dt);
   [[nodiscard]] BaseStateEstimate to_base(const FilterState& s, std::uint32_t flags) const;
@@ -117,8 +148,18 @@ class Estimator {
   std::array<FootObservation, kMaxLegs> feet_{};
   std::array<bool, kMaxLegs> impact_active_{};
   LegOdometryMeasurement last_lo_{};
-  int consecutive_lo_refusals_ = 0;
+  std::int32_t consecutive_lo_refusals_ = 0;
+  StepKind head_step_kind_ = StepKind::kAnchor;  // how the live filter reached this tick
+  Vec3 gyro_bias_reference_ = Vec3::Zero();       // fixed at start: leg odometry's rate offset
   EstimatorCounters counters_{};
+
+  History history_;
+  CorrectionPool pool_;
+  RecentCorrectionIds recent_ids_;
+  bool refiltering_ = false;
+  std::int64_t cursor_ = 0;  // next history entry to re-filter
+  int tick_filter_steps_ = 0;
+  int max_tick_filter_steps_ = 0;
 };
 
 }  // namespace legato

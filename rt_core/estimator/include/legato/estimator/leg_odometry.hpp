@@ -29,6 +29,7 @@ struct LegOdometryMeasurement {
   bool valid = false;
   LegOdometryRefusal refusal = LegOdometryRefusal::kNone;
   Vec3 velocity = Vec3::Zero();          // base velocity in the body frame
+  Vec3 mean_foot_position = Vec3::Zero();  // weighted mean x_b_f of the voting feet (in w x x)
   Mat3 covariance = Mat3::Identity();    // R of the update
   double sigma = 0.0;                    // current adaptive sigma
   double spread = 0.0;                   // weighted spread of the feet's velocities
@@ -41,18 +42,20 @@ class LegOdometry {
  public:
   explicit LegOdometry(const LegOdometryParams& params) : params_(params), sigma_(params.sigma0) {}
 
-  /// Builds the velocity measurement from the feet. `angular_rate` is the bias-corrected body
-  /// rate; `gyro_variance` the per-sample variance of its noise; `prior_velocity` the predicted
-  /// body velocity, which votes in the slip consensus.
+  /// Builds the velocity measurement from the feet. `angular_rate` is the body rate (the raw gyro
+  /// less a bias fixed at start-up, so that the measurement depends on the inputs only and replays
+  /// identically); `gyro_variance` the per-sample variance of its noise. The previous accepted
+  /// measurement votes in the slip consensus (it breaks the tie of a trot's two stance feet).
   LegOdometryMeasurement measure(const std::array<FootObservation, kMaxLegs>& feet, int num_legs,
-                                 const Vec3& angular_rate, double gyro_variance,
-                                 const Vec3& prior_velocity);
+                                 const Vec3& angular_rate, double gyro_variance);
 
   [[nodiscard]] double sigma() const { return sigma_; }
 
  private:
   LegOdometryParams params_;
   double sigma_;
+  bool has_last_velocity_ = false;
+  Vec3 last_velocity_ = Vec3::Zero();
 };
 
 }  // namespace legato

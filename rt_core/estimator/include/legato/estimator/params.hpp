@@ -60,13 +60,27 @@ struct LegOdometryParams {
 
 struct GatingParams {
   /// Chi-squared thresholds (Mahalanobis distance squared) per measurement dimension.
-  /// 99.9 % quantiles: 1 dof 10.83, 3 dof 16.27, 6 dof 22.46.
+  /// 99.9 % quantiles: 1 dof 10.83, 3 dof 16.27, 4 dof 18.47, 6 dof 22.46.
   double chi2_1dof = 10.83;
   double chi2_3dof = 16.27;
+  double chi2_4dof = 18.47;
   double chi2_6dof = 22.46;
   /// Leg odometry is gated too, but a velocity residual that stays high means the prior is wrong
   /// (e.g. after a fall): after this many consecutive refusals the update is forced.
   int max_consecutive_refusals = 50;
+};
+
+enum class AicpFusion {
+  kPositionOrientation,  // AICP gives position and full orientation (6 dof)
+  kPositionYaw,          // position and yaw only (4 dof); roll and pitch stay with the IMU
+};
+
+/// Delayed VO / AICP corrections and the bounded re-filtering of the history (paper Fig. 6).
+struct CorrectionParams {
+  int max_refilter_steps_per_tick = 8;  // B: history entries re-filtered per tick (> 1)
+  double future_tolerance_s = 0.05;     // a capture time later than the head by more is refused
+  int max_in_flight = 64;               // corrections held in the history at once
+  AicpFusion aicp_fusion = AicpFusion::kPositionOrientation;
 };
 
 struct EstimatorParams {
@@ -83,6 +97,7 @@ struct EstimatorParams {
   double max_dt_s = 0.05;
   /// History kept for delayed corrections (sized at start-up; used by re-filtering).
   double history_span_s = 10.0;
+  CorrectionParams corrections{};
 };
 
 }  // namespace legato
