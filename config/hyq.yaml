@@ -187,5 +187,6 @@ estimator:
     max_refilter_steps_per_tick: 8   # B: history entries re-filtered per tick; catch-up of a
                                      # correction d ticks old takes d / (B - 1) ticks
     future_tolerance_s: 0.05         # s, capture times later than the newest tick by more: refused
-    max_in_flight: 64                # corrections held in the history at once
+    max_in_flight: 256               # corrections held in the history at once (each stays until
+                                     # its entry leaves the ring: VO 10 Hz + AICP over 10 s ~ 105)
     aicp_fusion: position_orientation  # position_orientation (6 dof) | position_yaw (4 dof)

@@ -95,9 +95,11 @@ void read_gating(const MapReader& m, GatingParams& p) {
 
 void read_corrections(const MapReader& m, CorrectionParams& p) {
   if (auto v = m.find("max_refilter_steps_per_tick")) {
-    p.max_refilter_steps_per_tick = read_int_in(*v, 2, 1'000'000'000, ">= 2 (catch-up needs B > 1)");
+    p.max_refilter_steps_per_tick =
+        read_int_in(*v, 2, 1'000'000'000, ">= 2 (catch-up needs B > 1)");
   }
-  p.future_tolerance_s = m.number_or("future_tolerance_s", p.future_tolerance_s, Bound::kNonNegative);
+  p.future_tolerance_s =
+      m.number_or("future_tolerance_s", p.future_tolerance_s, Bound::kNonNegative);
   if (auto v = m.find("max_in_flight")) p.max_in_flight = read_int_in(*v, 1, 4096, "in 1..4096");
   if (auto v = m.find("aicp_fusion")) {
     const std::string mode = v->string();
@@ -151,13 +153,13 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
                                       "joint_velocity_noise", "min_contact_probability",
                                       "min_stance_legs", "max_speed", "slip_gate"}),
       p.leg_odometry, robot.num_legs);
-  read_gating(
-      m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof",
-                                "max_consecutive_refusals"}),
-      p.gating);
-  read_corrections(m.optional_map("corrections", {"max_refilter_steps_per_tick", "future_tolerance_s",
-                                                  "max_in_flight", "aicp_fusion"}),
-                   p.corrections);
+  read_gating(m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof",
+                                        "max_consecutive_refusals"}),
+              p.gating);
+  read_corrections(
+      m.optional_map("corrections", {"max_refilter_steps_per_tick", "future_tolerance_s",
+                                     "max_in_flight", "aicp_fusion"}),
+      p.corrections);
   return p;
 }
 

@@ -73,6 +73,88 @@ void BM_Tick(benchmark::State& state) {
 }
 BENCHMARK(BM_Tick);
 
+/// An AICP correction that agrees with the estimator's own posterior at history entry `seq`.
+Correction correction_from_history(const Estimator& est, std::int64_t seq, std::uint32_t id) {
+  FilterState f;
+  load_posterior(est.history().at(seq), f);
+  const RobotModel& m = est.model();
+  Correction c;
+  c.source = CorrectionSource::kAicp;
+  c.sequence = id;
+  c.t_end_ns = f.time_ns;
+  c.rotation = (f.x.orientation * Quat(m.R_base_imu).conjugate()).normalized();
+  c.translation = f.x.position - c.rotation * m.t_base_imu + Vec3(0.01, -0.01, 0.005);
+  c.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 4e-4;
+  return c;
+}
+
+// A tick while a correction 4 s old is being caught up with B = 8: 1 + 8 filter steps.
+void BM_TickDuringCatchUp(benchmark::State& state) {
+  const auto& in = trot_inputs();
+  EstimatorParams p = hyq().estimator;
+  p.corrections.max_refilter_steps_per_tick = 8;
+  constexpr std::size_t kStart = 8000;
+  constexpr std::int64_t kDelay = 4000;
+  auto est = std::make_unique<Estimator>(hyq().robot, p);
+  std::size_t k = 0;
+  std::uint32_t id = 0;
+  auto restart = [&] {
+    est = std::make_unique<Estimator>(hyq().robot, p);
+    for (k = 0; k < kStart; ++k) est->tick(in[k].imu, in[k].joints);
+  };
+  restart();
+  std::int64_t catch_up_ticks = 0;
+  for (auto _ : state) {
+    if (k == in.size()) {
+      state.PauseTiming();
+      restart();
+      state.ResumeTiming();
+    }
+    if (!est->refiltering()) {
+      est->attach_correction(correction_from_history(*est, est->history().head() - kDelay, ++id));
+    }
+    est->tick(in[k].imu, in[k].joints);
+    benchmark::DoNotOptimize(est->predicted());
+    catch_up_ticks += est->refiltering() ? 1 : 0;
+    ++k;
+  }
+  state.counters["bytes_per_entry"] = static_cast<double>(Estimator::bytes_per_history_entry());
+  state.counters["max_steps_per_tick"] = est->max_tick_filter_steps();
+  state.counters["share_catching_up"] =
+      static_cast<double>(catch_up_ticks) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_TickDuringCatchUp);
+
+// The Pronto way: a correction N ticks old re-filtered synchronously in one call (unlimited B).
+void BM_SynchronousRefilter(benchmark::State& state) {
+  const auto& in = trot_inputs();
+  EstimatorParams p = hyq().estimator;
+  p.corrections.max_refilter_steps_per_tick = 1 << 30;
+  p.corrections.max_in_flight = 4096;  // one correction per iteration, held for the history span
+  const auto depth = static_cast<std::int64_t>(state.range(0));
+  auto est = std::make_unique<Estimator>(hyq().robot, p);
+  std::size_t k = 0;
+  for (; k < 8000; ++k) est->tick(in[k].imu, in[k].joints);
+  std::uint32_t id = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (k == 8000 + 4000) {
+      est = std::make_unique<Estimator>(hyq().robot, p);
+      for (k = 0; k < 8000; ++k) est->tick(in[k].imu, in[k].joints);
+    }
+    const AttachResult r = est->attach_correction(
+        correction_from_history(*est, est->history().head() - depth + 1, ++id));
+    if (r != AttachResult::kAttached) state.SkipWithError("correction refused");
+    state.ResumeTiming();
+    est->tick(in[k].imu, in[k].joints);  // live step + `depth` re-filtered entries
+    benchmark::DoNotOptimize(est->predicted());
+    ++k;
+  }
+  state.SetItemsProcessed(state.iterations() * depth);
+  state.counters["steps_last_tick"] = est->last_tick_filter_steps();
+}
+BENCHMARK(BM_SynchronousRefilter)->Arg(2000);
+
 struct PropagationInput {
   NominalState x;
   ImuStepInput u;

@@ -17,8 +17,9 @@ NominalState interpolate(const NominalState& x0, const NominalState& x1, double 
   return x;
 }
 
-UpdateReport apply_visual_odometry(FilterState& s, const Correction& c, const NominalState& at_start,
-                                   const ImuMounting& m, const EstimatorParams& p) {
+UpdateReport apply_visual_odometry(FilterState& s, const Correction& c,
+                                   const NominalState& at_start, const ImuMounting& m,
+                                   const EstimatorParams& p) {
   // Base pose at t_start from the history (filter state is the IMU frame).
   const Mat3 R_wb_start = at_start.orientation.toRotationMatrix() * m.R_base_imu.transpose();
   const Vec3 p_wb_start = at_start.position - R_wb_start * m.t_base_imu;
@@ -61,7 +62,8 @@ UpdateReport apply_aicp(FilterState& s, const Correction& c, const ImuMounting& 
     H.block<3, 3>(3, kAtt).setIdentity();
     return update_dense<6>(s.x, s.P, r, H, Ri, p.gating.chi2_6dof, hold);
   }
-  // Position + yaw: the world-z component of the rotation error R_m R^T; d(yaw)/d(dtheta) = e_z^T R.
+  // Position + yaw: the world-z component of the rotation error R_m R^T; d(yaw)/d(dtheta) = e_z^T
+  // R.
   Eigen::Matrix<double, 4, 1> r;
   r.head<3>() = r_p;
   r(3) = quat_log(Quat(R_wi_m * R_wi.transpose())).z();

@@ -81,7 +81,8 @@ UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& 
       in.lo_cov[2], in.lo_cov[4], in.lo_cov[5];
   // The measurement was formed with the gyro less the start-up bias; with the state's bias the
   // term w x x_f changes by (b_hat - b_ref) x mean foot position.
-  const Vec3 v_meas = in.lo_velocity + (s.x.gyro_bias - gyro_bias_reference_).cross(in.lo_mean_foot);
+  const Vec3 v_meas =
+      in.lo_velocity + (s.x.gyro_bias - gyro_bias_reference_).cross(in.lo_mean_foot);
   const bool force = consecutive >= params_.gating.max_consecutive_refusals;
   const UpdateReport rep = update_selected_block<3>(s.x, s.P, Vec3(v_meas - s.x.velocity), R, kVel,
                                                     params_.gating.chi2_3dof,
@@ -118,8 +119,10 @@ void Estimator::apply_corrections(std::int64_t seq, FilterState& s) {
     }
     if (!sc.evaluated) {
       sc.evaluated = true;
-      if (rep.outcome == UpdateOutcome::kApplied) ++counters_.corrections_applied;
-      else ++counters_.corrections_gated;
+      if (rep.outcome == UpdateOutcome::kApplied)
+        ++counters_.corrections_applied;
+      else
+        ++counters_.corrections_gated;
     }
   }
   s.angular_velocity = history_.at(seq).gyro - s.x.gyro_bias;
@@ -271,9 +274,14 @@ void Estimator::update_leg_odometry(const JointSample& joints) {
     if (last_lo_.slipped[static_cast<std::size_t>(l)]) ++counters_.feet_slip_rejected;
   }
   switch (last_lo_.refusal) {
-    case LegOdometryRefusal::kTooFewStanceLegs: ++counters_.lo_too_few_stance_legs; break;
-    case LegOdometryRefusal::kTooFast: ++counters_.lo_too_fast; break;
-    default: break;
+    case LegOdometryRefusal::kTooFewStanceLegs:
+      ++counters_.lo_too_few_stance_legs;
+      break;
+    case LegOdometryRefusal::kTooFast:
+      ++counters_.lo_too_fast;
+      break;
+    default:
+      break;
   }
 }
 

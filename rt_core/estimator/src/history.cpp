@@ -61,8 +61,10 @@ std::int64_t History::first_at_or_after(TimeNs t) const {
   std::int64_t lo = oldest(), hi = head_;
   while (lo < hi) {
     const std::int64_t mid = lo + (hi - lo) / 2;
-    if (at(mid).time_ns < t) lo = mid + 1;
-    else hi = mid;
+    if (at(mid).time_ns < t)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return lo;
 }

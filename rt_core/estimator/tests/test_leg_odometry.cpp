@@ -99,8 +99,7 @@ TEST(LegOdometry, RefusesTooFewLegsAndTooFast) {
   const Vec3 w = Vec3::Zero();
   auto feet = four_feet(Vec3::Zero(), w);
   for (int l = 1; l < 4; ++l) feet[static_cast<std::size_t>(l)].contact.probability = 0.1;
-  EXPECT_EQ(lo.measure(feet, 4, w, 0.0).refusal,
-            LegOdometryRefusal::kTooFewStanceLegs);
+  EXPECT_EQ(lo.measure(feet, 4, w, 0.0).refusal, LegOdometryRefusal::kTooFewStanceLegs);
   const Vec3 fast(5.0, 0, 0);
   EXPECT_EQ(lo.measure(four_feet(fast, w), 4, w, 0.0).refusal, LegOdometryRefusal::kTooFast);
 }

@@ -49,12 +49,24 @@ TEST(ZeroAllocation, TenThousandTicksAllocateNothing) {
   ASSERT_EQ(est.status(), EstimatorStatus::kRunning);
 
   double checksum = 0.0;
+  int attached = 0;
   const auto before = test::allocation_counts();
   for (std::size_t k = 2100; k < 12100; ++k) {
     est.tick(samples[k].imu, samples[k].joints,
              [&](const BaseStateEstimate& e) { checksum += e.position.x(); });
     Correction c;
-    if (k % 1000 == 0) est.attach_correction(c);
+    if (k % 1000 == 0) est.attach_correction(c);  // invalid (VO with t_start == t_end): refused
+    if (k % 700 == 0) {  // AICP poses from the truth, 0.4-2 s late: re-filtering runs
+      const std::size_t capture = k - 400 - (k % 1600);
+      Correction a;
+      a.source = CorrectionSource::kAicp;
+      a.sequence = static_cast<std::uint32_t>(k);
+      a.t_end_ns = samples[capture].truth.time_ns;
+      a.translation = samples[capture].truth.position;
+      a.rotation = samples[capture].truth.orientation;
+      a.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-4;
+      attached += est.attach_correction(a) == AttachResult::kAttached ? 1 : 0;
+    }
   }
   const auto after = test::allocation_counts();
   EXPECT_EQ(after.operator_new - before.operator_new, 0u);
@@ -62,6 +74,9 @@ TEST(ZeroAllocation, TenThousandTicksAllocateNothing) {
   EXPECT_TRUE(std::isfinite(checksum));
   EXPECT_EQ(est.counters().imu_refused_non_finite, 1u);
   EXPECT_GT(est.counters().lo_updates, 9000u);
+  EXPECT_GE(attached, 12);
+  EXPECT_GE(est.counters().corrections_applied, 12u);
+  EXPECT_GT(est.max_tick_filter_steps(), 1);  // re-filtering did run inside the counted window
 }
 
 }  // namespace

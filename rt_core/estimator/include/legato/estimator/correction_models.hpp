@@ -21,8 +21,9 @@ struct ImuMounting {
 };
 
 /// `at_start` is the posterior at c.t_start_ns (interpolated between history entries).
-UpdateReport apply_visual_odometry(FilterState& s, const Correction& c, const NominalState& at_start,
-                                   const ImuMounting& m, const EstimatorParams& p);
+UpdateReport apply_visual_odometry(FilterState& s, const Correction& c,
+                                   const NominalState& at_start, const ImuMounting& m,
+                                   const EstimatorParams& p);
 
 UpdateReport apply_aicp(FilterState& s, const Correction& c, const ImuMounting& m,
                         const EstimatorParams& p);

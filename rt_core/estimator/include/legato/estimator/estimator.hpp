@@ -8,16 +8,15 @@
 //
 // Everything is allocated in the constructor; tick() never touches the heap, makes no OS call and
 // is deterministic: the same inputs give the same bits.
+#include <algorithm>
 #include <array>
 
 #include "legato/estimator/contact_classifier.hpp"
-#include <algorithm>
-
 #include "legato/estimator/correction.hpp"
 #include "legato/estimator/correction_pool.hpp"
+#include "legato/estimator/counters.hpp"
 #include "legato/estimator/ekf_update.hpp"
 #include "legato/estimator/history.hpp"
-#include "legato/estimator/counters.hpp"
 #include "legato/estimator/imu_process_model.hpp"
 #include "legato/estimator/leg_odometry.hpp"
 #include "legato/estimator/params.hpp"
@@ -59,7 +58,8 @@ class Estimator {
   /// One tick. Calls publish(const BaseStateEstimate&) with the predicted state before the
   /// leg-odometry update, then applies the update. Returns the predicted state.
   template <typename Publish>
-  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints, Publish&& publish) {
+  const BaseStateEstimate& tick(const ImuSample& imu, const JointSample& joints,
+                                Publish&& publish) {
     tick_filter_steps_ = 0;
     predict(imu);
     publish(static_cast<const BaseStateEstimate&>(predicted_));
@@ -91,7 +91,9 @@ class Estimator {
   [[nodiscard]] bool refiltering() const { return refiltering_; }
   [[nodiscard]] const History& history() const { return history_; }
   /// Memory of one history entry in bytes.
-  [[nodiscard]] static constexpr std::size_t bytes_per_history_entry() { return sizeof(HistoryEntry); }
+  [[nodiscard]] static constexpr std::size_t bytes_per_history_entry() {
+    return sizeof(HistoryEntry);
+  }
 
   /// Starts the filter at a given state (tests, replay from a known pose); skips initialisation.
   void start_at(const FilterState& state);
@@ -114,8 +116,8 @@ class Estimator {
   /// The steps shared by the live tick and the re-filtering, so both give the same bits.
   void integrate(FilterState& s, const Vec3& gyro0, const Vec3& accel0, const Vec3& gyro1,
                  const Vec3& accel1, double dt) const;
-  UpdateOutcome apply_leg_odometry(FilterState& s, const HistoryEntry& in, std::int32_t& consecutive,
-                                   bool count);
+  UpdateOutcome apply_leg_odometry(FilterState& s, const HistoryEntry& in,
+                                   std::int32_t& consecutive, bool count);
   void apply_corrections(std::int64_t seq, FilterState& s);
   void record_head();
   void replay_entry(std::int64_t seq);
@@ -150,7 +152,7 @@ class Estimator {
   LegOdometryMeasurement last_lo_{};
   std::int32_t consecutive_lo_refusals_ = 0;
   StepKind head_step_kind_ = StepKind::kAnchor;  // how the live filter reached this tick
-  Vec3 gyro_bias_reference_ = Vec3::Zero();       // fixed at start: leg odometry's rate offset
+  Vec3 gyro_bias_reference_ = Vec3::Zero();      // fixed at start: leg odometry's rate offset
   EstimatorCounters counters_{};
 
   History history_;

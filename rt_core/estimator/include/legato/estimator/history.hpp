@@ -22,16 +22,16 @@ enum class StepKind : std::uint8_t {
 struct HistoryEntry {
   TimeNs time_ns = 0;
   // Inputs.
-  Vec3 gyro = Vec3::Zero();   // raw IMU sample of this tick
+  Vec3 gyro = Vec3::Zero();  // raw IMU sample of this tick
   Vec3 accel = Vec3::Zero();
-  Vec3 lo_velocity = Vec3::Zero();       // leg-odometry base velocity (NaN x when none)
-  Vec3 lo_mean_foot = Vec3::Zero();      // weighted mean foot position of that measurement
-  std::array<double, 6> lo_cov{};        // its covariance, upper triangle
+  Vec3 lo_velocity = Vec3::Zero();   // leg-odometry base velocity (NaN x when none)
+  Vec3 lo_mean_foot = Vec3::Zero();  // weighted mean foot position of that measurement
+  std::array<double, 6> lo_cov{};    // its covariance, upper triangle
   // Posterior.
-  std::array<double, 16> x{};            // p, v, q (x, y, z, w), b_a, b_w
+  std::array<double, 16> x{};  // p, v, q (x, y, z, w), b_a, b_w
   std::array<double, kCovUpperSize> P{};
   std::int32_t consecutive_lo_refusals = 0;
-  std::int16_t first_correction = -1;    // index into the correction pool, -1 for none
+  std::int16_t first_correction = -1;  // index into the correction pool, -1 for none
   StepKind kind = StepKind::kAnchor;
   bool lo_valid = false;
 };
@@ -50,7 +50,9 @@ class History {
   [[nodiscard]] std::int64_t oldest() const {
     return head_ < 0 ? 0 : (head_ - capacity_ + 1 > 0 ? head_ - capacity_ + 1 : 0);
   }
-  [[nodiscard]] bool contains(std::int64_t seq) const { return seq >= oldest() && seq <= head_ && head_ >= 0; }
+  [[nodiscard]] bool contains(std::int64_t seq) const {
+    return seq >= oldest() && seq <= head_ && head_ >= 0;
+  }
   HistoryEntry& at(std::int64_t seq) { return entries_[static_cast<std::size_t>(seq % capacity_)]; }
   [[nodiscard]] const HistoryEntry& at(std::int64_t seq) const {
     return entries_[static_cast<std::size_t>(seq % capacity_)];

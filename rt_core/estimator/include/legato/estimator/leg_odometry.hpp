@@ -28,14 +28,14 @@ enum class LegOdometryRefusal : int { kNone = 0, kTooFewStanceLegs, kTooFast, kC
 struct LegOdometryMeasurement {
   bool valid = false;
   LegOdometryRefusal refusal = LegOdometryRefusal::kNone;
-  Vec3 velocity = Vec3::Zero();          // base velocity in the body frame
+  Vec3 velocity = Vec3::Zero();            // base velocity in the body frame
   Vec3 mean_foot_position = Vec3::Zero();  // weighted mean x_b_f of the voting feet (in w x x)
-  Mat3 covariance = Mat3::Identity();    // R of the update
-  double sigma = 0.0;                    // current adaptive sigma
-  double spread = 0.0;                   // weighted spread of the feet's velocities
-  int stance_legs = 0;                   // feet that voted
-  std::array<bool, kMaxLegs> used{};     // foot voted this tick
-  std::array<bool, kMaxLegs> slipped{};  // foot was dropped by the slip gate
+  Mat3 covariance = Mat3::Identity();      // R of the update
+  double sigma = 0.0;                      // current adaptive sigma
+  double spread = 0.0;                     // weighted spread of the feet's velocities
+  int stance_legs = 0;                     // feet that voted
+  std::array<bool, kMaxLegs> used{};       // foot voted this tick
+  std::array<bool, kMaxLegs> slipped{};    // foot was dropped by the slip gate
 };
 
 class LegOdometry {

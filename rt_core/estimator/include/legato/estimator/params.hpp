@@ -79,7 +79,9 @@ enum class AicpFusion {
 struct CorrectionParams {
   int max_refilter_steps_per_tick = 8;  // B: history entries re-filtered per tick (> 1)
   double future_tolerance_s = 0.05;     // a capture time later than the head by more is refused
-  int max_in_flight = 64;               // corrections held in the history at once
+  /// Corrections held in the history at once: each stays attached (to be re-applied by later
+  /// re-filterings) until its entry leaves the ring. VO at 10 Hz + AICP over 10 s: ~105.
+  int max_in_flight = 256;
   AicpFusion aicp_fusion = AicpFusion::kPositionOrientation;
 };
 
