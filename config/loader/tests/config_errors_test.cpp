@@ -386,7 +386,8 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     min_stance_legs: 2
     max_speed: 4.0
     slip_gate: 0.3
-  gating: {chi2_1dof: 6.63, chi2_3dof: 11.34, chi2_6dof: 16.81, max_consecutive_refusals: 20}
+  gating: {chi2_1dof: 6.63, chi2_3dof: 11.34, chi2_4dof: 13.28, chi2_6dof: 16.81, max_consecutive_refusals: 20}
+  corrections: {max_refilter_steps_per_tick: 12, future_tolerance_s: 0.1, max_in_flight: 32, aicp_fusion: position_yaw}
 )";
   const std::string yaml = kBase.substr(0, kBase.find("estimator:")) + estimator;
   const EstimatorParams p = load_config_from_string(yaml, "all_keys.yaml").estimator;
@@ -429,6 +430,35 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_EQ(p.gating.chi2_3dof, 11.34);
   EXPECT_EQ(p.gating.chi2_6dof, 16.81);
   EXPECT_EQ(p.gating.max_consecutive_refusals, 20);
+  EXPECT_EQ(p.gating.chi2_4dof, 13.28);
+  EXPECT_EQ(p.corrections.max_refilter_steps_per_tick, 12);
+  EXPECT_EQ(p.corrections.future_tolerance_s, 0.1);
+  EXPECT_EQ(p.corrections.max_in_flight, 32);
+  EXPECT_EQ(p.corrections.aicp_fusion, AicpFusion::kPositionYaw);
+}
+
+TEST(ConfigErrors, ImpossibleCorrectionValues) {
+  const std::string head = kBase.substr(0, kBase.find("estimator:"));
+  auto error_of = [&](const std::string& corrections) -> std::string {
+    try {
+      load_config_from_string(head + "estimator:\n  corrections: {" + corrections + "}\n",
+                              "c.yaml");
+    } catch (const ConfigError& e) {
+      return e.key() + ": " + e.message();
+    }
+    return "loaded";
+  };
+  // B = 1 could never catch up (one new entry per tick).
+  EXPECT_NE(error_of("max_refilter_steps_per_tick: 1")
+                .find("estimator.corrections.max_refilter_steps_per_tick"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("aicp_fusion: sometimes").find("must be 'position_orientation' or 'position_yaw'"),
+      std::string::npos);
+  EXPECT_NE(error_of("max_in_flight: 0").find("estimator.corrections.max_in_flight"),
+            std::string::npos);
+  EXPECT_NE(error_of("future_tolerance_s: -1").find("estimator.corrections.future_tolerance_s"),
+            std::string::npos);
 }
 
 TEST(ConfigOptional, JointDetails) {

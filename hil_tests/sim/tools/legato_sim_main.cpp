@@ -162,6 +162,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<RunResult> runs;
+  runs.reserve(imus.size());
   for (const auto& imu : imus) runs.push_back(run_once(cfg, o, imu));
 
   std::printf(

@@ -5,11 +5,12 @@ namespace legato {
 void store_posterior(const FilterState& s, HistoryEntry& e) {
   e.time_ns = s.time_ns;
   const NominalState& x = s.x;
-  for (int i = 0; i < 3; ++i) {
-    e.x[static_cast<std::size_t>(i)] = x.position[i];
-    e.x[static_cast<std::size_t>(3 + i)] = x.velocity[i];
-    e.x[static_cast<std::size_t>(10 + i)] = x.accel_bias[i];
-    e.x[static_cast<std::size_t>(13 + i)] = x.gyro_bias[i];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    e.x[i] = x.position[ii];
+    e.x[3 + i] = x.velocity[ii];
+    e.x[10 + i] = x.accel_bias[ii];
+    e.x[13 + i] = x.gyro_bias[ii];
   }
   e.x[6] = x.orientation.x();
   e.x[7] = x.orientation.y();
@@ -23,11 +24,12 @@ void store_posterior(const FilterState& s, HistoryEntry& e) {
 void load_posterior(const HistoryEntry& e, FilterState& s) {
   s.time_ns = e.time_ns;
   NominalState& x = s.x;
-  for (int i = 0; i < 3; ++i) {
-    x.position[i] = e.x[static_cast<std::size_t>(i)];
-    x.velocity[i] = e.x[static_cast<std::size_t>(3 + i)];
-    x.accel_bias[i] = e.x[static_cast<std::size_t>(10 + i)];
-    x.gyro_bias[i] = e.x[static_cast<std::size_t>(13 + i)];
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    x.position[ii] = e.x[i];
+    x.velocity[ii] = e.x[3 + i];
+    x.accel_bias[ii] = e.x[10 + i];
+    x.gyro_bias[ii] = e.x[13 + i];
   }
   x.orientation = Quat(e.x[9], e.x[6], e.x[7], e.x[8]);
   std::size_t k = 0;
