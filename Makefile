@@ -21,7 +21,7 @@ build: setup build-release
 demo: setup build-release
 	mkdir -p $(OUT)
 	./build/release/bin/legato-sim run --scenario stand-walk --duration $(DEMO_SECONDS) --imu both \
-	  --json $(OUT)/results.json | tee $(OUT)/report.md
+	  --json $(OUT)/results.json --tum-dir $(OUT) | tee $(OUT)/report.md
 
 test: setup test-release test-asan test-aarch64 lint
 	@echo "make test: release, asan, aarch64 and lint all passed"

@@ -1,7 +1,7 @@
 // legato-sim: runs a simulated HyQ through the estimator offline and reports the drift.
 //
 //   legato-sim run [--scenario stand-walk] [--duration S] [--imu mems|fog|both] [--seed N]
-//                  [--speed M_PER_S] [--config FILE] [--json FILE]
+//                  [--speed M_PER_S] [--config FILE] [--json FILE] [--tum-dir DIR]
 //
 // The built-in scenario stands still (the estimator initialises), then trots forward at constant
 // velocity. What is evaluated is the online estimate: the predicted state published at each tick.
@@ -13,6 +13,7 @@
 
 #include "legato/config/load_config.hpp"
 #include "legato/estimator/estimator.hpp"
+#include "legato/eval/ddt.hpp"
 #include "legato/eval/drift.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/standing_pose.hpp"
@@ -29,6 +30,7 @@ struct Options {
   double speed = 0.4;
   std::string config = std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml";
   std::string json;
+  std::string tum_dir;
 };
 
 int usage(const char* why) {
@@ -36,13 +38,15 @@ int usage(const char* why) {
       stderr,
       "legato-sim: %s\n"
       "usage: legato-sim run [--scenario stand-walk] [--duration S] [--imu mems|fog|both]\n"
-      "                      [--seed N] [--speed M_PER_S] [--config FILE] [--json FILE]\n",
+      "                      [--seed N] [--speed M_PER_S] [--config FILE] [--json FILE]\n"
+      "                      [--tum-dir DIR]\n",
       why);
   return 1;
 }
 
 struct RunResult {
   std::string imu;
+  eval::DdtResult ddt;
   eval::DriftSummary drift;
   double velocity_rms = 0.0;
   EstimatorCounters counters;
@@ -70,6 +74,7 @@ RunResult run_once(const config::LegatoConfig& cfg, const Options& o, const std:
   Estimator est(cfg.robot, p);
 
   std::vector<eval::TrajectoryPoint> est_traj, true_traj;
+  std::vector<eval::PosePoint> est_poses, true_poses;
   const long n = std::lround(o.duration_s * s.rate_hz);
   est_traj.reserve(static_cast<std::size_t>(n));
   true_traj.reserve(static_cast<std::size_t>(n));
@@ -81,11 +86,20 @@ RunResult run_once(const config::LegatoConfig& cfg, const Options& o, const std:
     if (published.status != EstimatorStatus::kRunning) continue;
     est_traj.push_back({published.time_ns, published.position, yaw_of(published.orientation)});
     true_traj.push_back({smp.truth.time_ns, smp.truth.position, yaw_of(smp.truth.orientation)});
+    if (k % 10 == 0) {  // 100 Hz is plenty for 10 s windows
+      est_poses.push_back({published.time_ns, published.position, published.orientation});
+      true_poses.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
+    }
     sum_v2 += (published.velocity - smp.truth.velocity_base).squaredNorm();
   }
   RunResult r;
   r.imu = imu_name;
   r.drift = eval::drift_summary(est_traj, true_traj);
+  r.ddt = eval::drift_per_distance_traveled(est_poses, true_poses);
+  if (!o.tum_dir.empty()) {
+    eval::write_tum(est_poses, o.tum_dir + "/estimate_" + imu_name + ".tum");
+    eval::write_tum(true_poses, o.tum_dir + "/ground_truth_" + imu_name + ".tum");
+  }
   r.velocity_rms = std::sqrt(sum_v2 / static_cast<double>(est_traj.size()));
   r.counters = est.counters();
   return r;
@@ -93,17 +107,16 @@ RunResult run_once(const config::LegatoConfig& cfg, const Options& o, const std:
 
 void write_json(const std::string& path, const std::vector<RunResult>& runs) {
   std::ofstream out(path);
-  out << "{\"scenario\":\"stand-walk\",\"metric\":\"end-point drift per distance\",\"runs\":[";
+  out << "{\"scenario\":\"stand-walk\",\"runs\":[";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
-    const auto& d = r.drift;
     out << (i ? "," : "") << "{\"config\":\"imu-lo\",\"imu\":\"" << r.imu << "\""
-        << ",\"distance_m\":" << d.distance_m << ",\"duration_s\":" << d.duration_s
-        << ",\"drift_cm_per_m\":{\"xyz\":" << d.drift_cm_per_m
-        << ",\"xy\":" << 100.0 * d.end_error.head<2>().norm() / d.distance_m
-        << ",\"x\":" << d.drift_axis_cm_per_m.x() << ",\"y\":" << d.drift_axis_cm_per_m.y()
-        << ",\"z\":" << d.drift_axis_cm_per_m.z() << "}"
-        << ",\"yaw_drift_deg_per_s\":" << d.yaw_drift_deg_per_s
+        << ",\"ddt_cm_per_m\":{\"xyz\":" << r.ddt.xyz << ",\"xy\":" << r.ddt.xy
+        << ",\"x\":" << r.ddt.x << ",\"y\":" << r.ddt.y << ",\"z\":" << r.ddt.z << "}"
+        << ",\"yaw_drift_deg_per_s\":" << r.ddt.yaw_drift_deg_per_s
+        << ",\"ddt_windows\":" << r.ddt.windows << ",\"distance_m\":" << r.drift.distance_m
+        << ",\"duration_s\":" << r.drift.duration_s
+        << ",\"end_drift_cm_per_m\":" << r.drift.drift_cm_per_m
         << ",\"velocity_rms_m_per_s\":" << r.velocity_rms
         << ",\"leg_odometry_updates\":" << r.counters.lo_updates
         << ",\"leg_odometry_gated\":" << r.counters.lo_gated
@@ -137,6 +150,8 @@ int main(int argc, char** argv) {
       if (*end || o.speed < 0 || o.speed > 1.0) return usage("--speed must be in [0, 1] m/s");
     } else if (a == "--config")
       o.config = v;
+    else if (a == "--tum-dir")
+      o.tum_dir = v;
     else if (a == "--json")
       o.json = v;
     else
@@ -169,25 +184,26 @@ int main(int argc, char** argv) {
       "\nlegato-sim: scenario stand-walk (stand 3 s, then trot at %.2f m/s), %.0f s, seed %llu\n",
       o.speed, o.duration_s, static_cast<unsigned long long>(o.seed));
   std::printf("online estimate (published predicted state) against ground truth; ideal legs\n\n");
+  std::printf("DDT: paper eq. 10, 10 s windows, median; yaw drift: median absolute per second\n\n");
   std::printf(
-      "| config | IMU  | distance m | drift XYZ cm/m | X     | Y     | Z     | yaw deg/s | vel RMS "
-      "cm/s |\n");
+      "| config | IMU  | DDT XYZ cm/m |    XY |     X |     Y |     Z | yaw deg/s |"
+      " distance m | vel RMS cm/s |\n");
   std::printf(
-      "|--------|------|-----------:|---------------:|------:|------:|------:|----------:|---------"
-      "----:|\n");
+      "|--------|------|-------------:|------:|------:|------:|------:|----------:|"
+      "-----------:|-------------:|\n");
   for (const auto& r : runs) {
-    const auto& d = r.drift;
-    std::printf("| IMU-LO | %-4s | %10.1f | %14.3f | %5.3f | %5.3f | %5.3f | %9.5f | %12.3f |\n",
-                r.imu.c_str(), d.distance_m, d.drift_cm_per_m, d.drift_axis_cm_per_m.x(),
-                d.drift_axis_cm_per_m.y(), d.drift_axis_cm_per_m.z(), d.yaw_drift_deg_per_s,
-                100.0 * r.velocity_rms);
+    std::printf(
+        "| IMU-LO | %-4s | %12.3f | %5.3f | %5.3f | %5.3f | %5.3f | %9.5f | %10.1f | %12.3f |\n",
+        r.imu.c_str(), r.ddt.xyz, r.ddt.xy, r.ddt.x, r.ddt.y, r.ddt.z, r.ddt.yaw_drift_deg_per_s,
+        r.drift.distance_m, 100.0 * r.velocity_rms);
   }
   std::printf(
-      "\npaper Table II (HyQ, real robot, IMU-LO): KVH 3.27 cm/m, 0.019 deg/s; Microstrain 3.63 "
-      "cm/m, 0.119 deg/s\n");
+      "\npaper Table II (HyQ, real robot, IMU-LO): KVH 3.27 (XY 0.71, Z 3.08) cm/m, 0.019 deg/s;\n"
+      "  Microstrain 3.63 (XY 0.97, Z 3.47) cm/m, 0.119 deg/s\n");
   std::printf(
-      "IMU-LO-VO, IMU-LO-AICP, IMU-LO-VO-AICP: not available yet (delayed corrections, VO and AICP "
-      "issues)\n");
+      "IMU-LO-VO, IMU-LO-AICP, IMU-LO-VO-AICP: not available yet (the estimator fuses delayed "
+      "corrections;\n  the VO and AICP producers and the simulated camera and LIDAR come with "
+      "later issues)\n");
   std::printf(
       "note: this built-in scenario has no slips, leg deformation or link errors yet (simulator "
       "issue),\n"

@@ -1,0 +1,93 @@
+#include "legato/eval/ddt.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace legato::eval {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+  const double hi = v[m];
+  if (v.size() % 2 == 1) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+}
+
+double yaw_of(const Quat& q) {
+  const Mat3 R = q.toRotationMatrix();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+Vec3 body_relative_translation(const PosePoint& a, const PosePoint& b) {
+  return a.orientation.conjugate() * (b.position - a.position);
+}
+
+}  // namespace
+
+DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
+                                      const std::vector<PosePoint>& truth, const DdtOptions& o) {
+  if (est.size() != truth.size()) {
+    throw std::invalid_argument("drift_per_distance_traveled: trajectories differ in length");
+  }
+  DdtResult r;
+  if (truth.size() < 2) return r;
+  // Path integral of the true motion: prefix sums.
+  std::vector<double> path(truth.size(), 0.0);
+  for (std::size_t i = 1; i < truth.size(); ++i) {
+    path[i] = path[i - 1] + (truth[i].position - truth[i - 1].position).norm();
+  }
+  const auto window_ns = static_cast<TimeNs>(o.window_s * 1e9);
+  const auto stride_ns = static_cast<TimeNs>(o.stride_s * 1e9);
+  std::vector<double> xyz, xy, x, y, z, yaw;
+  std::size_t start = 0;
+  TimeNs next_end = truth.front().time_ns + window_ns;
+  for (std::size_t k = 1; k < truth.size(); ++k) {
+    if (truth[k].time_ns < next_end) continue;
+    next_end = truth[k].time_ns + stride_ns;
+    while (start + 1 < k && truth[start + 1].time_ns <= truth[k].time_ns - window_ns) ++start;
+    const double length = path[k] - path[start];
+    if (length < o.min_path_m) continue;
+    const Vec3 d = body_relative_translation(truth[start], truth[k]) -
+                   body_relative_translation(est[start], est[k]);
+    xyz.push_back(100.0 * d.norm() / length);
+    xy.push_back(100.0 * d.head<2>().norm() / length);
+    x.push_back(100.0 * std::abs(d.x()) / length);
+    y.push_back(100.0 * std::abs(d.y()) / length);
+    z.push_back(100.0 * std::abs(d.z()) / length);
+    const double dyaw_est =
+        std::remainder(yaw_of(est[k].orientation) - yaw_of(est[start].orientation), 2 * M_PI);
+    const double dyaw_true =
+        std::remainder(yaw_of(truth[k].orientation) - yaw_of(truth[start].orientation), 2 * M_PI);
+    const double seconds = static_cast<double>(truth[k].time_ns - truth[start].time_ns) * kNsToS;
+    yaw.push_back(std::abs(std::remainder(dyaw_est - dyaw_true, 2 * M_PI)) * 180.0 / M_PI /
+                  seconds);
+  }
+  r.windows = static_cast<int>(xyz.size());
+  r.xyz = median(xyz);
+  r.xy = median(xy);
+  r.x = median(x);
+  r.y = median(y);
+  r.z = median(z);
+  r.yaw_drift_deg_per_s = median(yaw);
+  return r;
+}
+
+void write_tum(const std::vector<PosePoint>& trajectory, const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("write_tum: cannot open " + path);
+  std::fprintf(f, "# timestamp tx ty tz qx qy qz qw\n");
+  for (const PosePoint& p : trajectory) {
+    const Quat q = p.orientation.normalized();
+    std::fprintf(f, "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
+                 static_cast<double>(p.time_ns) * 1e-9, p.position.x(), p.position.y(),
+                 p.position.z(), q.x(), q.y(), q.z(), q.w());
+  }
+  std::fclose(f);
+}
+
+}  // namespace legato::eval
