@@ -15,6 +15,10 @@ LegJointVec min_norm_solve(const LegJacobian& J, const Vec3& b, int n, double da
 
 }  // namespace
 
+LegJointVec min_norm_joint_rates(const LegJacobian& J, const Vec3& v, int num_joints) {
+  return min_norm_solve(J, v, num_joints, 0.0);
+}
+
 double solve_leg_ik(const LegModel& leg, const Vec3& target, LegJointVec& q, int max_iterations) {
   LegKinematics k;
   double err = 0.0;

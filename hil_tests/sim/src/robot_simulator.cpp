@@ -56,13 +56,29 @@ const SimSample& RobotSimulator::step() {
   for (int l = 0; l < model_.num_legs; ++l) {
     const auto lu = static_cast<std::size_t>(l);
     feet[lu] = gait_.foot(l, t);
-    const SlipSpec& s = spec_.slip;
-    if (l == s.leg && feet[lu].stance && t >= s.start_s) {
-      feet[lu].position_world += s.velocity_world * (std::min(t, s.end_s) - s.start_s);
-      if (t <= s.end_s) feet[lu].velocity_world += s.velocity_world;
+    FootState& f = feet[lu];
+    if (spec_.rolling_feet) {
+      if (f.stance) {
+        if (!was_stance_[lu]) roll_offset_[lu].setZero();  // touchdown
+        f.position_world += roll_offset_[lu];
+      } else {
+        if (was_stance_[lu]) liftoff_offset_[lu] = roll_offset_[lu];  // lift-off
+        // Blend the rolled offset out over the swing (min-jerk, zero rate at both ends).
+        const double sg = f.swing_phase;
+        const double blend = sg * sg * sg * (10 - 15 * sg + 6 * sg * sg);
+        const double blend_rate = 30 * sg * sg * (1 - sg) * (1 - sg) * f.swing_phase_rate;
+        f.position_world += liftoff_offset_[lu] * (1.0 - blend);
+        f.velocity_world -= liftoff_offset_[lu] * blend_rate;
+      }
     }
-    gt.stance[lu] = feet[lu].stance;
-    load_sum += feet[lu].load_weight;
+    was_stance_[lu] = f.stance;
+    const SlipSpec& s = spec_.slip;
+    if (l == s.leg && f.stance && t >= s.start_s) {
+      f.position_world += s.velocity_world * (std::min(t, s.end_s) - s.start_s);
+      if (t <= s.end_s) f.velocity_world += s.velocity_world;
+    }
+    gt.stance[lu] = f.stance;
+    load_sum += f.load_weight;
   }
   // Ground reaction forces carry the body: sum f = m (a - g), shared by the loaded feet.
   const Vec3 f_total =
@@ -80,8 +96,23 @@ const SimSample& RobotSimulator::step() {
     const Vec3 foot_vel_b = R_wb.transpose() * (feet[lu].velocity_world - b.velocity_world -
                                                 b.angular_velocity_world.cross(rel_w));
     solve_leg_ik(leg, foot_b, q_[lu]);
-    const LegJointVec qd = joint_rates_for_foot_velocity(leg, q_[lu], foot_vel_b);
     leg_forward_kinematics(leg, q_[lu], k);
+    LegJointVec qd;
+    if (spec_.rolling_feet && feet[lu].stance) {
+      // Rolling without slip: the centre moves at w_foot x (r z_w), w_foot = w + R A qdot, so
+      // (J + [r z_b]x A) qdot = -v_b - w_b x (x_f - r z_b)   (base frame).
+      const Vec3 rz_b = R_wb.transpose() * Vec3(0.0, 0.0, leg.foot_radius);
+      const LegJacobian J_eff = k.foot_jacobian + skew(rz_b) * k.joint_axes;
+      const Vec3 w_b = R_wb.transpose() * b.angular_velocity_world;
+      const Vec3 slip_b = R_wb.transpose() * (feet[lu].velocity_world);
+      const Vec3 rhs = -(R_wb.transpose() * b.velocity_world) - w_b.cross(foot_b - rz_b) + slip_b;
+      qd = min_norm_joint_rates(J_eff, rhs, leg.num_joints);
+      const Vec3 w_foot_w = b.angular_velocity_world + R_wb * (k.joint_axes * qd);
+      roll_velocity_[lu] = w_foot_w.cross(Vec3(0.0, 0.0, leg.foot_radius));
+      roll_offset_[lu] += roll_velocity_[lu] / spec_.rate_hz;  // for the next tick
+    } else {
+      qd = joint_rates_for_foot_velocity(leg, q_[lu], foot_vel_b);
+    }
     foot_force_w[lu] =
         load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
     const Vec3 f_b = R_wb.transpose() * foot_force_w[lu];

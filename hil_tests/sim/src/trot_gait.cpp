@@ -66,6 +66,8 @@ FootState TrotGait::foot_position_only(int leg, double t) const {
   s.position_world = a + (b - a) * min_jerk(sigma);
   s.position_world.z() += spec_.swing_height * std::sin(kPi * sigma) * std::sin(kPi * sigma);
   s.stance = false;
+  s.swing_phase = sigma;
+  s.swing_phase_rate = 1.0 / ((1.0 - spec_.duty_factor) * period_);
   s.load_weight = 0.0;
   return s;
 }

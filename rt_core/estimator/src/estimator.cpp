@@ -251,9 +251,16 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
     if (f.contact.impact && !impact_active_[lu]) ++counters_.impacts;
     impact_active_[lu] = f.contact.impact;
 
-    // Into the filter's body (IMU) frame.
-    const Eigen::Matrix<double, 3, kMaxJointsPerLeg> J_i = R_ib * kin.foot_jacobian;
-    f.position = R_ib * (kin.foot_position - t_base_imu_);
+    // Into the filter's body (IMU) frame, at the contact point. A spherical foot rolls: with no
+    // slip, the material point in contact stands still, and the foot's centre moves at
+    // w_foot x (r n) with w_foot = w + joint_axes qdot and n the ground normal (taken as the
+    // base's z axis: the base stays near parallel to the ground, also on ramps). Eq. 2 written
+    // for the contact point c = x_f - r n, whose velocity relative to the base is
+    // xdot_c = (J + [r n]x A) qdot, is exact for rolling: v = -xdot_c - w x c.
+    const Vec3 rn = R_ib * Vec3(0.0, 0.0, leg.foot_radius);
+    const Eigen::Matrix<double, 3, kMaxJointsPerLeg> J_i =
+        R_ib * kin.foot_jacobian + skew(rn) * (R_ib * kin.joint_axes);
+    f.position = R_ib * (kin.foot_position - t_base_imu_) - rn;
     f.velocity = J_i * qd;
     f.velocity_covariance = qd_var * (J_i * J_i.transpose());
     f.valid = true;
@@ -332,7 +339,7 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   for (int l = 0; l < model_.num_legs; ++l) {
     const auto lu = static_cast<std::size_t>(l);
     if (!feet_[lu].valid) continue;
-    z_sum += (p_wi + R_wi * feet_[lu].position).z() - model_.legs[lu].foot_radius;
+    z_sum += (p_wi + R_wi * feet_[lu].position).z();  // contact points: on the ground
     ++n;
   }
   if (n > 0) p_wi.z() -= z_sum / n;

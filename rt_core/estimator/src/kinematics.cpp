@@ -55,10 +55,12 @@ void foot_from_frames(const LegModel& leg, const ChainFrames& f, LegKinematics& 
   const auto last = static_cast<std::size_t>(n - 1);
   out.foot_position = f.origin[last] + f.rot[last] * leg.foot_xyz;
   out.foot_jacobian.setZero();
+  out.joint_axes.setZero();
   // Revolute joint j moves the foot with velocity axis_j x (foot - origin_j) per unit rate.
   for (int j = 0; j < n; ++j) {
     const auto ju = static_cast<std::size_t>(j);
     out.foot_jacobian.col(j) = f.axis[ju].cross(out.foot_position - f.origin[ju]);
+    out.joint_axes.col(j) = f.axis[ju];
   }
 }
 

@@ -64,6 +64,31 @@ TEST(EstimatorScenario, ConstantVelocityTrotVelocityErrorBelowOneCmPerS) {
               100 * e.position_drift.norm() / e.distance);
 }
 
+TEST(EstimatorScenario, RollingSphericalFeetAreCompensated) {
+  // The simulated feet roll (their centres move ~8 mm per step). With the foot radius the
+  // estimator works at the contact point; a model that ignores the radius under-reads the speed.
+  auto run = [](double model_radius) {
+    sim::SimulatorSpec s = test::hyq_walk(3.0, 0.4);
+    s.imu = sim::mems_profile();
+    s.joints = {1e-4, 5e-3, 0.5};
+    s.seed = 15;
+    sim::RobotSimulator simulator(test::hyq().robot, test::hyq().nominal_q, s);
+    RobotModel model = test::hyq().robot;
+    for (auto& leg : model.legs) leg.foot_radius = model_radius;
+    Estimator est(model, params_for(s, BiasMode::kHold));
+    return test::run_scenario(est, simulator, 23.0);
+  };
+  const test::RunErrors with = run(test::hyq().robot.legs[0].foot_radius);
+  const test::RunErrors without = run(0.0);
+  const double drift_with = with.position_drift.norm() / with.distance;
+  const double drift_without = without.position_drift.norm() / without.distance;
+  std::printf("rolling feet: drift %.3f %% with the radius, %.3f %% without\n", 100 * drift_with,
+              100 * drift_without);
+  EXPECT_LT(drift_with, 0.002);
+  EXPECT_GT(drift_without, 0.01);
+  EXPECT_LT(with.velocity_rms, 0.01);
+}
+
 // Max deviation of the velocity estimate between a run with a slipping foot and the same run
 // without it (same seed: identical noise).
 struct SlipEffect {

@@ -13,4 +13,7 @@ double solve_leg_ik(const LegModel& leg, const Vec3& target, LegJointVec& q,
 LegJointVec joint_rates_for_foot_velocity(const LegModel& leg, const LegJointVec& q,
                                           const Vec3& foot_velocity);
 
+/// Minimum-norm solution of J qdot = v for a 3 x n Jacobian.
+LegJointVec min_norm_joint_rates(const LegJacobian& J, const Vec3& v, int num_joints);
+
 }  // namespace legato::sim

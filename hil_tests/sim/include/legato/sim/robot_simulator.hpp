@@ -29,6 +29,10 @@ struct SlipSpec {
 
 struct SimulatorSpec {
   double rate_hz = 1000.0;
+  /// Spherical feet roll on the ground in stance (no slip at the contact point): the foot centre
+  /// moves by r times the foot's rotation, ~8 mm per HyQ trot step. Physics, not an error: on by
+  /// default; off gives a point foot whose centre stays put.
+  bool rolling_feet = true;
   double gravity = 9.80665;
   BaseMotionSpec motion{};
   GaitSpec gait{};
@@ -83,6 +87,12 @@ class RobotSimulator {
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::array<LegJointVec, kMaxLegs> q_{};  // IK state (previous solution)
+  // Rolling of each foot: offset of its centre since touchdown (world), carried into the swing
+  // and blended out there; the centre's velocity of the last tick.
+  std::array<Vec3, kMaxLegs> roll_offset_{};
+  std::array<Vec3, kMaxLegs> liftoff_offset_{};
+  std::array<Vec3, kMaxLegs> roll_velocity_{};
+  std::array<bool, kMaxLegs> was_stance_{};
   Vec3 gyro_bias_ = Vec3::Zero(), accel_bias_ = Vec3::Zero();
   long tick_ = 0;
   SimSample out_{};

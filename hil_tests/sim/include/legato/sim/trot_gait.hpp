@@ -22,7 +22,9 @@ struct FootState {
   Vec3 position_world = Vec3::Zero();  // foot centre
   Vec3 velocity_world = Vec3::Zero();
   bool stance = true;
-  double load_weight = 1.0;  // share of the body weight this foot carries, before normalising
+  double load_weight = 1.0;       // share of the body weight this foot carries, before normalising
+  double swing_phase = 0.0;       // 0 at lift-off, 1 at touchdown (swing only)
+  double swing_phase_rate = 0.0;  // 1/s
 };
 
 class TrotGait {

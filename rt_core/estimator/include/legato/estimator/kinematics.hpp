@@ -8,6 +8,9 @@ namespace legato {
 struct LegKinematics {
   Vec3 foot_position = Vec3::Zero();                // x_b_f: foot centre in the base frame
   LegJacobian foot_jacobian = LegJacobian::Zero();  // d x_b_f / d q (columns past num_joints are 0)
+  /// Joint axes in the base frame: the foot's angular velocity relative to the base is
+  /// joint_axes * qdot (what makes a spherical foot roll).
+  LegJacobian joint_axes = LegJacobian::Zero();
 };
 
 /// Foot position and its Jacobian for model joint angles q (first leg.num_joints entries used).

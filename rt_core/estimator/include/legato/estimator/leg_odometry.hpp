@@ -18,7 +18,7 @@ namespace legato {
 struct FootObservation {
   bool valid = false;                       // leg has fresh, finite joint data
   Vec3 position = Vec3::Zero();             // x_b_f
-  Vec3 velocity = Vec3::Zero();             // xdot_b_f = J qdot
+  Vec3 velocity = Vec3::Zero();             // its velocity relative to the base
   Mat3 velocity_covariance = Mat3::Zero();  // from joint velocity noise: J Sigma_qdot J^T
   FootContact contact{};
 };
