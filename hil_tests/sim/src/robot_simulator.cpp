@@ -1,5 +1,6 @@
 #include "legato/sim/robot_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "legato/estimator/kinematics.hpp"
@@ -30,6 +31,24 @@ RobotSimulator::RobotSimulator(const RobotModel& model,
       rng_(spec.seed),
       q_(nominal_q) {
   // Start standing on the ground: the base height puts the nominal feet on z = foot radius.
+  // Calibration errors of this robot, from their own generator (the sensor noise sequence does
+  // not depend on them).
+  std::mt19937_64 err_rng(spec_.seed ^ 0x6c656761746fULL);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (int l = 0; l < model_.num_legs; ++l) {
+    LegModel& leg = model_.legs[static_cast<std::size_t>(l)];
+    for (int j = 0; j < leg.num_joints; ++j) {
+      encoder_offset_[static_cast<std::size_t>(l)][j] =
+          spec_.errors.encoder_offset_sigma * n01(err_rng);
+      JointModel& jm = leg.joints[static_cast<std::size_t>(j)];
+      const double len = jm.origin_xyz.norm();
+      if (j > 0 && len > 0.0)
+        jm.origin_xyz *= 1.0 + spec_.errors.link_length_sigma * n01(err_rng) / len;
+    }
+    const double foot_len = leg.foot_xyz.norm();
+    if (foot_len > 0.0)
+      leg.foot_xyz *= 1.0 + spec_.errors.link_length_sigma * n01(err_rng) / foot_len;
+  }
   gyro_bias_ = gaussian3(spec_.imu.gyro_turn_on_bias) + spec_.gyro_bias_offset;
   accel_bias_ = gaussian3(spec_.imu.accel_turn_on_bias) + spec_.accel_bias_offset;
 }
@@ -57,19 +76,42 @@ const SimSample& RobotSimulator::step() {
     const auto lu = static_cast<std::size_t>(l);
     feet[lu] = gait_.foot(l, t);
     FootState& f = feet[lu];
-    if (spec_.rolling_feet) {
-      if (f.stance) {
-        if (!was_stance_[lu]) roll_offset_[lu].setZero();  // touchdown
-        f.position_world += roll_offset_[lu];
-      } else {
-        if (was_stance_[lu]) liftoff_offset_[lu] = roll_offset_[lu];  // lift-off
-        // Blend the rolled offset out over the swing (min-jerk, zero rate at both ends).
-        const double sg = f.swing_phase;
-        const double blend = sg * sg * sg * (10 - 15 * sg + 6 * sg * sg);
-        const double blend_rate = 30 * sg * sg * (1 - sg) * (1 - sg) * f.swing_phase_rate;
-        f.position_world += liftoff_offset_[lu] * (1.0 - blend);
-        f.velocity_world -= liftoff_offset_[lu] * blend_rate;
+    const LegErrors& err = spec_.errors;
+    if (f.stance) {
+      if (!was_stance_[lu]) roll_offset_[lu].setZero();  // touchdown
+      // Slip and soft-ground sinking of this stance (decided per stance, deterministically).
+      Vec3 extra = Vec3::Zero(), extra_rate = Vec3::Zero();
+      if (f.stride >= 0) {
+        const auto leg_id = static_cast<std::uint64_t>(l);
+        const auto stride = static_cast<std::uint64_t>(f.stride);
+        const double ph = f.stance_phase, ph_rate = f.stance_phase_rate;
+        if (hash_uniform(spec_.seed, leg_id, stride) < err.slip_probability) {
+          const double dir = 2.0 * M_PI * hash_uniform(spec_.seed, leg_id + 100, stride);
+          const double mag = err.slip_max * hash_uniform(spec_.seed, leg_id + 200, stride);
+          const Vec3 d(mag * std::cos(dir), mag * std::sin(dir), 0.0);
+          const double u = std::clamp(ph / 0.3, 0.0, 1.0);
+          extra += d * (u * u * u * (10 - 15 * u + 6 * u * u));
+          if (ph < 0.3) extra_rate += d * (30 * u * u * (1 - u) * (1 - u) * ph_rate / 0.3);
+        }
+        const double t_touchdown = t - ph / ph_rate;
+        const auto episode =
+            static_cast<std::uint64_t>(std::max(0.0, t_touchdown / err.soft_episode_s));
+        if (hash_uniform(spec_.seed, 999, episode) < err.soft_fraction) {
+          extra.z() -= err.soft_sink * (ph * ph * ph * (10 - 15 * ph + 6 * ph * ph));
+          extra_rate.z() -= err.soft_sink * (30 * ph * ph * (1 - ph) * (1 - ph) * ph_rate);
+        }
       }
+      stance_extra_[lu] = extra;
+      f.position_world += roll_offset_[lu] + extra;
+      f.velocity_world += extra_rate;
+    } else {
+      if (was_stance_[lu]) liftoff_offset_[lu] = roll_offset_[lu] + stance_extra_[lu];  // lift-off
+      // Blend the stance's offsets out over the swing (min-jerk, zero rate at both ends).
+      const double sg = f.swing_phase;
+      const double blend = sg * sg * sg * (10 - 15 * sg + 6 * sg * sg);
+      const double blend_rate = 30 * sg * sg * (1 - sg) * (1 - sg) * f.swing_phase_rate;
+      f.position_world += liftoff_offset_[lu] * (1.0 - blend);
+      f.velocity_world -= liftoff_offset_[lu] * blend_rate;
     }
     was_stance_[lu] = f.stance;
     const SlipSpec& s = spec_.slip;
@@ -93,9 +135,19 @@ const SimSample& RobotSimulator::step() {
     const LegModel& leg = model_.legs[lu];
     const Vec3 rel_w = feet[lu].position_world - b.pose.position;
     const Vec3 foot_b = R_wb.transpose() * rel_w;
+    foot_force_w[lu] =
+        load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
+    // Compliance: the loaded leg is shorter than its rigid model, so the joints stand where the
+    // rigid leg would put the foot `deflection` beyond the real foot, along the hip-foot line.
+    const Vec3 hip_to_foot = (foot_b - leg.joints[0].origin_xyz).normalized();
+    const double deflection = spec_.errors.compliance * foot_force_w[lu].norm();
+    const double deflection_rate = tick_ > 0 ? (deflection - deflection_[lu]) * spec_.rate_hz : 0.0;
+    deflection_[lu] = deflection;
+    const Vec3 rigid_foot_b = foot_b + deflection * hip_to_foot;
     const Vec3 foot_vel_b = R_wb.transpose() * (feet[lu].velocity_world - b.velocity_world -
-                                                b.angular_velocity_world.cross(rel_w));
-    solve_leg_ik(leg, foot_b, q_[lu]);
+                                                b.angular_velocity_world.cross(rel_w)) +
+                            deflection_rate * hip_to_foot;
+    solve_leg_ik(leg, rigid_foot_b, q_[lu]);
     leg_forward_kinematics(leg, q_[lu], k);
     LegJointVec qd;
     if (spec_.rolling_feet && feet[lu].stance) {
@@ -105,7 +157,8 @@ const SimSample& RobotSimulator::step() {
       const LegJacobian J_eff = k.foot_jacobian + skew(rz_b) * k.joint_axes;
       const Vec3 w_b = R_wb.transpose() * b.angular_velocity_world;
       const Vec3 slip_b = R_wb.transpose() * (feet[lu].velocity_world);
-      const Vec3 rhs = -(R_wb.transpose() * b.velocity_world) - w_b.cross(foot_b - rz_b) + slip_b;
+      const Vec3 rhs = -(R_wb.transpose() * b.velocity_world) - w_b.cross(foot_b - rz_b) + slip_b +
+                       deflection_rate * hip_to_foot;
       qd = min_norm_joint_rates(J_eff, rhs, leg.num_joints);
       const Vec3 w_foot_w = b.angular_velocity_world + R_wb * (k.joint_axes * qd);
       roll_velocity_[lu] = w_foot_w.cross(Vec3(0.0, 0.0, leg.foot_radius));
@@ -113,8 +166,6 @@ const SimSample& RobotSimulator::step() {
     } else {
       qd = joint_rates_for_foot_velocity(leg, q_[lu], foot_vel_b);
     }
-    foot_force_w[lu] =
-        load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
     const Vec3 f_b = R_wb.transpose() * foot_force_w[lu];
     // Motors hold the leg's weight and resist the ground: tau = tau_g - J^T f.
     const LegJointVec tau =
@@ -125,8 +176,8 @@ const SimSample& RobotSimulator::step() {
     for (int j = 0; j < leg.num_joints; ++j) {
       const JointModel& jm = leg.joints[static_cast<std::size_t>(j)];
       // Model angle = sign * raw + offset  =>  raw = sign * (model - offset).
-      s.position[j] =
-          jm.sign * (q_[lu][j] - jm.offset) + spec_.joints.position_sigma * normal_(rng_);
+      s.position[j] = jm.sign * (q_[lu][j] - jm.offset - encoder_offset_[lu][j]) +
+                      spec_.joints.position_sigma * normal_(rng_);
       s.velocity[j] = jm.sign * qd[j] + spec_.joints.velocity_sigma * normal_(rng_);
       s.torque[j] = jm.sign * tau[j] + spec_.joints.torque_sigma * normal_(rng_);
     }

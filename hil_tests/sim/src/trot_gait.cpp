@@ -47,6 +47,11 @@ FootState TrotGait::foot_position_only(int leg, double t) const {
     const long k = (t < gait_start_ || standing_stride) ? -1 : stride;
     s.position_world = foothold(leg, k);
     s.stance = true;
+    s.stride = k;
+    if (k >= 0) {
+      s.stance_phase = phase / spec_.duty_factor;
+      s.stance_phase_rate = 1.0 / (spec_.duty_factor * period_);
+    }
     const double ramp = spec_.load_ramp_fraction * spec_.duty_factor;
     if (k >= 0) {
       const double rise = std::clamp(phase / ramp, 0.0, 1.0);

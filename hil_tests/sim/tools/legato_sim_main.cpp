@@ -5,6 +5,7 @@
 //
 // The built-in scenario stands still (the estimator initialises), then trots forward at constant
 // velocity. What is evaluated is the online estimate: the predicted state published at each tick.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -31,7 +32,38 @@ struct Options {
   std::string config = std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml";
   std::string json;
   std::string tum_dir;
+  std::string leg_errors = "all";
 };
+
+/// "all", "none", or a comma-separated list of sources: encoder, links, compliance, slips, soft.
+bool leg_errors_by_name(const std::string& names, sim::LegErrors& out) {
+  const sim::LegErrors all{};
+  out = sim::LegErrors::none();
+  if (names == "all") {
+    out = all;
+    return true;
+  }
+  if (names == "none") return true;
+  std::size_t start = 0;
+  while (start <= names.size()) {
+    const std::size_t end = std::min(names.find(',', start), names.size());
+    const std::string name = names.substr(start, end - start);
+    if (name == "encoder")
+      out.encoder_offset_sigma = all.encoder_offset_sigma;
+    else if (name == "links")
+      out.link_length_sigma = all.link_length_sigma;
+    else if (name == "compliance")
+      out.compliance = all.compliance;
+    else if (name == "slips")
+      out.slip_probability = all.slip_probability;
+    else if (name == "soft")
+      out.soft_fraction = all.soft_fraction;
+    else
+      return false;
+    start = end + 1;
+  }
+  return true;
+}
 
 int usage(const char* why) {
   std::fprintf(
@@ -39,7 +71,7 @@ int usage(const char* why) {
       "legato-sim: %s\n"
       "usage: legato-sim run [--scenario stand-walk] [--duration S] [--imu mems|fog|both]\n"
       "                      [--seed N] [--speed M_PER_S] [--config FILE] [--json FILE]\n"
-      "                      [--tum-dir DIR]\n",
+      "                      [--tum-dir DIR] [--leg-errors all|none|LIST]\n",
       why);
   return 1;
 }
@@ -66,6 +98,7 @@ RunResult run_once(const config::LegatoConfig& cfg, const Options& o, const std:
   sim::imu_profile_by_name(imu_name, s.imu);
   s.joints = {1e-4, 5e-3, 0.5};  // encoder 0.1 mrad, velocity 5 mrad/s, torque 0.5 N m
   s.seed = o.seed;
+  leg_errors_by_name(o.leg_errors, s.errors);
   sim::RobotSimulator simulator(cfg.robot, cfg.nominal_q, s);
 
   EstimatorParams p = cfg.estimator;
@@ -120,6 +153,7 @@ void write_json(const std::string& path, const std::vector<RunResult>& runs) {
         << ",\"velocity_rms_m_per_s\":" << r.velocity_rms
         << ",\"leg_odometry_updates\":" << r.counters.lo_updates
         << ",\"leg_odometry_gated\":" << r.counters.lo_gated
+        << ",\"leg_odometry_forced\":" << r.counters.lo_forced
         << ",\"feet_slip_rejected\":" << r.counters.feet_slip_rejected << "}";
   }
   out << "]}\n";
@@ -150,6 +184,8 @@ int main(int argc, char** argv) {
       if (*end || o.speed < 0 || o.speed > 1.0) return usage("--speed must be in [0, 1] m/s");
     } else if (a == "--config")
       o.config = v;
+    else if (a == "--leg-errors")
+      o.leg_errors = v;
     else if (a == "--tum-dir")
       o.tum_dir = v;
     else if (a == "--json")
@@ -159,6 +195,11 @@ int main(int argc, char** argv) {
   }
   if (o.scenario != "stand-walk") {
     return usage("only the built-in scenario 'stand-walk' exists until the simulator issue lands");
+  }
+  sim::LegErrors check;
+  if (!leg_errors_by_name(o.leg_errors, check)) {
+    return usage(
+        "--leg-errors must be all, none, or a list of encoder, links, compliance, slips, soft");
   }
   std::vector<std::string> imus;
   if (o.imu == "both")
@@ -183,7 +224,9 @@ int main(int argc, char** argv) {
   std::printf(
       "\nlegato-sim: scenario stand-walk (stand 3 s, then trot at %.2f m/s), %.0f s, seed %llu\n",
       o.speed, o.duration_s, static_cast<unsigned long long>(o.seed));
-  std::printf("online estimate (published predicted state) against ground truth; ideal legs\n\n");
+  std::printf(
+      "online estimate (published predicted state) against ground truth; leg errors: %s\n\n",
+      o.leg_errors.c_str());
   std::printf("DDT: paper eq. 10, 10 s windows, median; yaw drift: median absolute per second\n\n");
   std::printf(
       "| config | IMU  | DDT XYZ cm/m |    XY |     X |     Y |     Z | yaw deg/s |"
@@ -205,10 +248,9 @@ int main(int argc, char** argv) {
       "corrections;\n  the VO and AICP producers and the simulated camera and LIDAR come with "
       "later issues)\n");
   std::printf(
-      "note: this built-in scenario has no slips, leg deformation or link errors yet (simulator "
-      "issue),\n"
-      "      so it is far easier than the real robot; its drift is not comparable with the "
-      "paper's.\n");
+      "note: the built-in scenario (flat floor, no arenas, no camera or LIDAR yet) with the legs'\n"
+      "      error sources of docs/simulator.md; their sizes are estimates, not yet calibrated\n"
+      "      against the real robot (simulator issue).\n");
   if (!o.json.empty()) {
     write_json(o.json, runs);
     std::printf("wrote %s\n", o.json.c_str());

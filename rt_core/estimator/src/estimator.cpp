@@ -1,5 +1,6 @@
 #include "legato/estimator/estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "legato/estimator/correction_models.hpp"
@@ -84,9 +85,12 @@ UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& 
   const Vec3 v_meas =
       in.lo_velocity + (s.x.gyro_bias - gyro_bias_reference_).cross(in.lo_mean_foot);
   const bool force = consecutive >= params_.gating.max_consecutive_refusals;
-  const UpdateReport rep = update_selected_block<3>(s.x, s.P, Vec3(v_meas - s.x.velocity), R, kVel,
-                                                    params_.gating.chi2_3dof,
-                                                    params_.bias_mode == BiasMode::kHold, force);
+  // A body velocity says nothing about yaw: the world vertical, seen from the body, is the axis
+  // the update must not rotate about.
+  const Vec3 vertical_in_body = s.x.orientation.conjugate() * Vec3::UnitZ();
+  const UpdateReport rep = update_selected_block<3>(
+      s.x, s.P, Vec3(v_meas - s.x.velocity), R, kVel, params_.gating.chi2_3dof,
+      params_.bias_mode == BiasMode::kHold, force, &vertical_in_body);
   switch (rep.outcome) {
     case UpdateOutcome::kApplied:
       if (count) ++counters_.lo_updates;
@@ -326,6 +330,14 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   filter_.x.orientation = r.orientation;
   filter_.x.gyro_bias = r.gyro_bias;
   filter_.P = initial_covariance(params_.init);
+  // The gyro bias is the mean rate of the window: its uncertainty is that of a mean of white
+  // noise, density^2 / T (capped by the configured sigma). An uncertainty far above the truth
+  // would be "explained" by every leg-odometry innovation through the yaw it implies.
+  const double window_var = params_.imu.gyro_noise_density * params_.imu.gyro_noise_density /
+                            params_.init.stationary_duration_s;
+  const double bias_var =
+      std::min(window_var, params_.init.sigma_gyro_bias * params_.init.sigma_gyro_bias);
+  filter_.P.block<3, 3>(kGyroBias, kGyroBias) = Mat3::Identity() * bias_var;
   filter_.angular_velocity = last_imu_.angular_rate - r.gyro_bias;
   gyro_bias_reference_ = r.gyro_bias;
 

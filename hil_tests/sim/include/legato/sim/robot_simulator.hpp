@@ -9,6 +9,7 @@
 #include "legato/estimator/samples.hpp"
 #include "legato/sim/base_motion.hpp"
 #include "legato/sim/imu_profile.hpp"
+#include "legato/sim/leg_errors.hpp"
 #include "legato/sim/trot_gait.hpp"
 
 namespace legato::sim {
@@ -33,6 +34,8 @@ struct SimulatorSpec {
   /// moves by r times the foot's rotation, ~8 mm per HyQ trot step. Physics, not an error: on by
   /// default; off gives a point foot whose centre stays put.
   bool rolling_feet = true;
+  /// Errors of real legs (calibration, compliance, slips, soft ground); on by default.
+  LegErrors errors{};
   double gravity = 9.80665;
   BaseMotionSpec motion{};
   GaitSpec gait{};
@@ -80,7 +83,7 @@ class RobotSimulator {
   [[nodiscard]] double time_s() const { return static_cast<double>(tick_) / spec_.rate_hz; }
 
  private:
-  RobotModel model_;
+  RobotModel model_;  // the true robot: the config's, with the link-length errors
   SimulatorSpec spec_;
   BaseMotion motion_;
   TrotGait gait_;
@@ -93,6 +96,9 @@ class RobotSimulator {
   std::array<Vec3, kMaxLegs> liftoff_offset_{};
   std::array<Vec3, kMaxLegs> roll_velocity_{};
   std::array<bool, kMaxLegs> was_stance_{};
+  std::array<Vec3, kMaxLegs> stance_extra_{};  // slip + sink offset of the current stance
+  std::array<double, kMaxLegs> deflection_{};  // compliance deflection of the last tick
+  std::array<LegJointVec, kMaxLegs> encoder_offset_{};
   Vec3 gyro_bias_ = Vec3::Zero(), accel_bias_ = Vec3::Zero();
   long tick_ = 0;
   SimSample out_{};

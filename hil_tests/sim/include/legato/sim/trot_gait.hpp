@@ -22,9 +22,12 @@ struct FootState {
   Vec3 position_world = Vec3::Zero();  // foot centre
   Vec3 velocity_world = Vec3::Zero();
   bool stance = true;
-  double load_weight = 1.0;       // share of the body weight this foot carries, before normalising
-  double swing_phase = 0.0;       // 0 at lift-off, 1 at touchdown (swing only)
-  double swing_phase_rate = 0.0;  // 1/s
+  double load_weight = 1.0;        // share of the body weight this foot carries, before normalising
+  long stride = -1;                // index of the stance (-1: the standing foothold)
+  double stance_phase = 0.0;       // 0 at touchdown, 1 at lift-off (stance of stride >= 0)
+  double stance_phase_rate = 0.0;  // 1/s
+  double swing_phase = 0.0;        // 0 at lift-off, 1 at touchdown (swing only)
+  double swing_phase_rate = 0.0;   // 1/s
 };
 
 class TrotGait {

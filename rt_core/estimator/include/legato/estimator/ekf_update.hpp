@@ -34,12 +34,17 @@ inline void inject_error(NominalState& x, Covariance& P, const ErrorVec& dx) {
 /// Update with a measurement whose Jacobian selects one contiguous block of the error state:
 /// H = [0 .. I_M (at `offset`) .. 0]. `residual` is z - h(x). The selection structure makes S,
 /// K and the Joseph form cost O(15 * 15 * M) instead of dense 15x15 products.
-/// With `hold_biases` the bias rows of K are zeroed (Schmidt "consider" states).
+/// With `hold_biases` the bias rows of K are zeroed (Schmidt "consider" states). With
+/// `unobservable_axis` (a unit vector in the body frame) the attitude and gyro-bias rows of K lose
+/// their component along it: the measurement carries no information about a rotation about that
+/// axis, and letting it correct one through linearisation errors makes the filter inconsistent
+/// (the yaw of a velocity-aided INS; cf. observability-constrained EKFs).
 template <int M>
 UpdateReport update_selected_block(NominalState& x, Covariance& P,
                                    const Eigen::Matrix<double, M, 1>& residual,
                                    const Eigen::Matrix<double, M, M>& R, int offset,
-                                   double chi2_gate, bool hold_biases, bool force = false) {
+                                   double chi2_gate, bool hold_biases, bool force = false,
+                                   const Vec3* unobservable_axis = nullptr) {
   using MatM = Eigen::Matrix<double, M, M>;
   using Gain = Eigen::Matrix<double, kStateDim, M>;
   UpdateReport rep;
@@ -61,6 +66,11 @@ UpdateReport update_selected_block(NominalState& x, Covariance& P,
   const MatM S_inv = S.inverse();
   Gain K = L * S_inv;
   if (hold_biases) K.template bottomRows<6>().setZero();
+  if (unobservable_axis) {
+    const Mat3 project = Mat3::Identity() - (*unobservable_axis) * unobservable_axis->transpose();
+    K.template middleRows<3>(kAtt) = (project * K.template middleRows<3>(kAtt)).eval();
+    K.template middleRows<3>(kGyroBias) = (project * K.template middleRows<3>(kGyroBias)).eval();
+  }
   // Joseph form P+ = (I - K H) P (I - K H)^T + K R K^T expanded for a selection H:
   //   P+ = P - K L^T - L K^T + K S K^T = P + K N^T - L K^T,   N = K S - L,
   // exact for any gain K (N = 0 for the optimal one; not for held biases). Only the upper triangle

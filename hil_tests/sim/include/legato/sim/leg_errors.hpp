@@ -1,0 +1,39 @@
+#pragma once
+// Error sources of real legs, each with a knob and a default of the size a HyQ-class robot shows
+// (docs/simulator.md gives the reasons). All are on by default; LegErrors::none() turns them off.
+#include <cstdint>
+
+namespace legato::sim {
+
+struct LegErrors {
+  /// Constant offset of each joint encoder (1 sigma): the residual of a jig calibration of
+  /// absolute encoders, about 0.1 deg.
+  double encoder_offset_sigma = 2e-3;  // rad
+  /// Error of each link length and of the foot position (1 sigma): machining, assembly, foot
+  /// pad wear.
+  double link_length_sigma = 2e-3;  // m
+  /// Compliance of the leg along the hip-foot line: aluminium links, hydraulic actuators and a
+  /// rubber foot pad shorten a HyQ leg by about 2 mm at a trot's 425 N.
+  double compliance = 5e-6;  // m/N
+  /// Foot slips: a stance slides by up to slip_max (uniform, horizontal, random direction) over
+  /// its first 30 % with this probability.
+  double slip_probability = 0.05;
+  double slip_max = 0.03;  // m
+  /// Soft-terrain episodes (mats, gravel): a stance foot sinks by soft_sink over its stance.
+  /// Episodes of soft_episode_s, a soft_fraction of them soft (drawn per episode).
+  double soft_sink = 0.004;  // m
+  double soft_fraction = 0.25;
+  double soft_episode_s = 8.0;
+
+  static LegErrors none() {
+    LegErrors e;
+    e.encoder_offset_sigma = e.link_length_sigma = e.compliance = 0.0;
+    e.slip_probability = e.soft_fraction = 0.0;
+    return e;
+  }
+};
+
+/// Deterministic uniform number in [0, 1) from a seed and two indices (per stance, per episode).
+double hash_uniform(std::uint64_t seed, std::uint64_t a, std::uint64_t b);
+
+}  // namespace legato::sim
