@@ -38,6 +38,7 @@ Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
       t_base_imu_(model.t_base_imu),
       q_base_imu_(Quat(model.R_base_imu).normalized()),
       base_origin_in_imu_(-(model.R_base_imu.transpose() * model.t_base_imu)),
+      imu_axes_are_base_axes_(model.R_base_imu == Mat3::Identity()),
       initializer_(params.init),
       contact_(params.contact),
       leg_odometry_(params.leg_odometry),
@@ -262,9 +263,14 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
     // for the contact point c = x_f - r n, whose velocity relative to the base is
     // xdot_c = (J + [r n]x A) qdot, is exact for rolling: v = -xdot_c - w x c.
     const Vec3 rn = R_ib * Vec3(0.0, 0.0, leg.foot_radius);
-    const Eigen::Matrix<double, 3, kMaxJointsPerLeg> J_i =
-        R_ib * kin.foot_jacobian + skew(rn) * (R_ib * kin.joint_axes);
-    f.position = R_ib * (kin.foot_position - t_base_imu_) - rn;
+    Eigen::Matrix<double, 3, kMaxJointsPerLeg> J_i;
+    if (imu_axes_are_base_axes_) {  // the common mounting: skip the rotations (same bits)
+      J_i.noalias() = kin.foot_jacobian + skew(rn) * kin.joint_axes;
+      f.position = kin.foot_position - t_base_imu_ - rn;
+    } else {
+      J_i.noalias() = R_ib * kin.foot_jacobian + skew(rn) * (R_ib * kin.joint_axes);
+      f.position = R_ib * (kin.foot_position - t_base_imu_) - rn;
+    }
     f.velocity = J_i * qd;
     f.velocity_covariance = qd_var * (J_i * J_i.transpose());
     f.valid = true;

@@ -135,6 +135,7 @@ class Estimator {
   Vec3 t_base_imu_;
   Quat q_base_imu_;
   Vec3 base_origin_in_imu_;  // -R_base_imu^T t_base_imu
+  bool imu_axes_are_base_axes_;
 
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
   StaticInitializer initializer_;
