@@ -144,6 +144,10 @@ estimator:
     gyro_bias_random_walk: 1.0e-6    # rad/s^2/sqrt(Hz)
     accel_bias_random_walk: 1.0e-5   # m/s^3/sqrt(Hz)
 
+  imu_limits:                    # a sample beyond these is a corrupt frame and is refused
+    max_angular_rate: 35.0           # rad/s (2000 deg/s, the range of common MEMS gyros)
+    max_specific_force: 200.0        # m/s^2 (about 20 g)
+
   init:                          # start-up while standing still: gravity direction, gyro bias
     stationary_duration_s: 2.0       # s, length of the standing window
     max_gyro_std: 0.02               # rad/s, gyro std above this: not stationary, wait

@@ -141,6 +141,13 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
   read_imu_noise(m.optional_map("imu_noise", {"gyro_noise_density", "accel_noise_density",
                                               "gyro_bias_random_walk", "accel_bias_random_walk"}),
                  p.imu);
+  {
+    const MapReader lim = m.optional_map("imu_limits", {"max_angular_rate", "max_specific_force"});
+    p.imu_limits.max_angular_rate =
+        lim.number_or("max_angular_rate", p.imu_limits.max_angular_rate, Bound::kPositive);
+    p.imu_limits.max_specific_force =
+        lim.number_or("max_specific_force", p.imu_limits.max_specific_force, Bound::kPositive);
+  }
   read_init(m.optional_map("init", {"stationary_duration_s", "max_gyro_std", "max_accel_std",
                                     "sigma_position", "sigma_velocity", "sigma_roll_pitch_deg",
                                     "sigma_yaw_deg", "sigma_accel_bias", "sigma_gyro_bias"}),

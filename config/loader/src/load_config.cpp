@@ -32,9 +32,9 @@ LegatoConfig read_document(const YAML::Node& root, const std::string& file) {
   cfg.source_file = file;
   detail::read_robot_section(top.get("robot"), cfg);
   cfg.estimator = detail::read_estimator_section(
-      top.optional_map("estimator",
-                       {"gravity", "nominal_dt_s", "max_dt_s", "history_span_s", "bias_mode",
-                        "imu_noise", "init", "contact", "leg_odometry", "gating", "corrections"}),
+      top.optional_map("estimator", {"gravity", "nominal_dt_s", "max_dt_s", "history_span_s",
+                                     "bias_mode", "imu_noise", "imu_limits", "init", "contact",
+                                     "leg_odometry", "gating", "corrections"}),
       cfg.robot);
   return cfg;
 }

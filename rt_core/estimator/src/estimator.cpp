@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "legato/estimator/correction_models.hpp"
 #include "legato/estimator/kinematics.hpp"
@@ -27,6 +28,13 @@ std::int64_t history_capacity(const EstimatorParams& p) {
 }
 
 double seconds_between(TimeNs a, TimeNs b) { return static_cast<double>(b - a) * kNsToS; }
+
+/// b - a in seconds, or NaN when the difference overflows (absurd timestamps are refused).
+double checked_seconds_between(TimeNs a, TimeNs b) {
+  TimeNs d = 0;
+  if (__builtin_sub_overflow(b, a, &d)) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(d) * kNsToS;
+}
 
 }  // namespace
 
@@ -54,7 +62,12 @@ void Estimator::start_at(const FilterState& state) {
   have_last_imu_ = false;
   gyro_bias_reference_ = state.x.gyro_bias;
   head_step_kind_ = StepKind::kAnchor;
+  for (std::int64_t seq = history_.oldest(); !history_.empty() && seq <= history_.head(); ++seq) {
+    if (history_.at(seq).first_correction >= 0)
+      pool_.release_chain(history_.at(seq).first_correction);
+  }
   history_.clear();
+  recent_ids_.clear();
   refiltering_ = false;
   predicted_ = to_base(filter_, 0);
 }
@@ -119,7 +132,10 @@ void Estimator::apply_corrections(std::int64_t seq, FilterState& s) {
       rep = apply_aicp(s, sc.c, mount, params_);
     } else {
       NominalState start;
-      if (!state_at(sc.c.t_start_ns, start)) continue;  // checked at attach; ring overrun only
+      if (!state_at(sc.c.t_start_ns, start)) {  // its start left the ring (overrun)
+        ++counters_.refilter_overruns;
+        continue;
+      }
       rep = apply_visual_odometry(s, sc.c, start, mount, params_);
     }
     if (!sc.evaluated) {
@@ -161,6 +177,12 @@ void Estimator::predict(const ImuSample& imu) {
     predicted_.flags |= kFlagImuRefused;
     return;
   }
+  if (!(imu.angular_rate.norm() <= params_.imu_limits.max_angular_rate) ||
+      !(imu.specific_force.norm() <= params_.imu_limits.max_specific_force)) {
+    ++counters_.imu_refused_out_of_range;
+    predicted_.flags |= kFlagImuRefused;
+    return;
+  }
   if (!have_last_imu_) {
     last_imu_ = imu;
     have_last_imu_ = true;
@@ -171,7 +193,7 @@ void Estimator::predict(const ImuSample& imu) {
     predicted_ = to_base(filter_, 0);
     return;
   }
-  const double dt = seconds_between(last_imu_.time_ns, imu.time_ns);
+  const double dt = checked_seconds_between(last_imu_.time_ns, imu.time_ns);
   if (!(dt > 0.0)) {
     ++counters_.imu_refused_not_monotonic;
     predicted_.flags |= kFlagImuRefused;
@@ -180,6 +202,7 @@ void Estimator::predict(const ImuSample& imu) {
   if (dt > params_.max_dt_s) {
     // Too long to integrate meaningfully (a clock jump, a bus that was down): re-anchor.
     ++counters_.imu_gap_too_long;
+    if (status_ == EstimatorStatus::kInitialising) initializer_.restart();  // window broken
     last_imu_ = imu;
     filter_.time_ns = imu.time_ns;
     filter_.angular_velocity = imu.angular_rate - filter_.x.gyro_bias;
@@ -278,7 +301,7 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
 }
 
 void Estimator::update_leg_odometry(const JointSample& joints) {
-  double dt = seconds_between(last_joint_time_ns_, joints.time_ns);
+  double dt = checked_seconds_between(last_joint_time_ns_, joints.time_ns);
   if (!(dt > 0.0) || dt > params_.max_dt_s) dt = params_.nominal_dt_s;
   last_joint_time_ns_ = joints.time_ns;
   observe_feet(joints, dt);
@@ -378,9 +401,12 @@ AttachResult Estimator::attach_correction(const Correction& c) {
   const bool is_vo = c.source == CorrectionSource::kVisualOdometry;
   const bool known_source = is_vo || c.source == CorrectionSource::kAicp;
   const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(c.covariance);
+  const bool symmetric =
+      c.covariance.allFinite() && (c.covariance - c.covariance.transpose()).cwiseAbs().maxCoeff() <=
+                                      1e-9 * c.covariance.cwiseAbs().maxCoeff();
   if (!known_source || !c.translation.allFinite() || !c.rotation.coeffs().allFinite() ||
-      std::abs(c.rotation.norm() - 1.0) > 1e-6 || !c.covariance.allFinite() ||
-      llt.info() != Eigen::Success || (is_vo && !(c.t_start_ns < c.t_end_ns))) {
+      std::abs(c.rotation.norm() - 1.0) > 1e-6 || !symmetric || llt.info() != Eigen::Success ||
+      (is_vo && !(c.t_start_ns < c.t_end_ns))) {
     ++counters_.corrections_refused_invalid;
     return AttachResult::kInvalid;
   }
@@ -390,16 +416,28 @@ AttachResult Estimator::attach_correction(const Correction& c) {
   }
   const TimeNs head_time = history_.at(history_.head()).time_ns;
   const auto tolerance_ns = static_cast<TimeNs>(params_.corrections.future_tolerance_s * 1e9);
-  if (c.t_end_ns > head_time + tolerance_ns) {
+  TimeNs ahead = 0;
+  if (__builtin_sub_overflow(c.t_end_ns, head_time, &ahead) || ahead > tolerance_ns ||
+      (is_vo && c.t_start_ns > head_time)) {
     ++counters_.corrections_refused_in_future;
     return AttachResult::kInFuture;
   }
+  // Stamped up to the tolerance after the newest tick (clock offset): attached to the newest
+  // tick and moved back to it with the state's motion by the measurement model.
   std::int64_t seq = history_.first_at_or_after(c.t_end_ns);
-  if (seq < 0) seq = history_.head();  // within the tolerance after the newest tick
-  const TimeNs oldest_time = history_.at(history_.oldest()).time_ns;
-  if (seq <= history_.oldest() || (is_vo && c.t_start_ns < oldest_time)) {
+  if (seq < 0) seq = history_.head();
+  // The entry must keep a predecessor, and a VO its start, until the replay reaches them: the
+  // next tick's push may drop the oldest entry, hence the margin of one.
+  const std::int64_t first_usable = history_.oldest() + 2;
+  if (seq < first_usable || (is_vo && history_.contains(first_usable) &&
+                             c.t_start_ns < history_.at(first_usable - 1).time_ns)) {
     ++counters_.corrections_refused_too_old;
     return AttachResult::kTooOld;
+  }
+  // A VO's start must lie before the entry it is applied at (its posterior is read there).
+  if (is_vo && c.t_start_ns > history_.at(seq - 1).time_ns) {
+    ++counters_.corrections_refused_invalid;
+    return AttachResult::kInvalid;
   }
   const std::int16_t slot = pool_.allocate();
   if (slot < 0) {

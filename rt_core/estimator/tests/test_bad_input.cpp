@@ -55,6 +55,30 @@ TEST(BadInput, NonFiniteImuIsRefusedAndStateUnchanged) {
   expect_same_state(f.est.posterior(), before);
 }
 
+TEST(BadInput, ImplausibleImuValuesAreRefused) {
+  // Finite but absurd (a corrupt frame): 1e200 m/s^2 would poison P for good.
+  Fixture f;
+  const FilterState before = f.est.posterior();
+  sim::SimSample s = f.simulator.step();
+  s.imu.specific_force.x() = 1e200;
+  EXPECT_TRUE(f.est.tick(s.imu, s.joints).flags & kFlagImuRefused);
+  s.imu.specific_force.x() = 0.0;
+  s.imu.angular_rate.z() = 100.0;  // rad/s, beyond the 35 rad/s limit
+  EXPECT_TRUE(f.est.tick(s.imu, s.joints).flags & kFlagImuRefused);
+  EXPECT_EQ(f.est.counters().imu_refused_out_of_range, 2u);
+  expect_same_state(f.est.posterior(), before);
+}
+
+TEST(BadInput, OverflowingTimestampsAreRefused) {
+  Fixture f;
+  const FilterState before = f.est.posterior();
+  ImuSample absurd = f.last.imu;
+  absurd.time_ns = std::numeric_limits<TimeNs>::min();  // b - a overflows
+  f.est.tick(absurd, f.last.joints);
+  EXPECT_EQ(f.est.counters().imu_refused_not_monotonic, 1u);
+  expect_same_state(f.est.posterior(), before);
+}
+
 TEST(BadInput, DuplicateAndBackwardTimestampsAreRefused) {
   Fixture f;
   const FilterState before = f.est.posterior();

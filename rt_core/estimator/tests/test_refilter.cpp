@@ -253,6 +253,46 @@ TEST(Refilter, DuplicatesPoolFullGatedAndNotRunning) {
   }
 }
 
+TEST(Refilter, RingBoundaryAndRestartKeepThePoolHonest) {
+  // A short history (0.5 s) that is full: a correction at the second-oldest entry would lose its
+  // predecessor with the next push, so it is refused as too old; one entry later it is accepted
+  // and applied. start_at() gives back every pool slot.
+  const std::vector<sim::SimSample> s = trot_samples(8.0, 37);
+  EstimatorParams p = params(8);
+  p.history_span_s = 0.5;
+  p.corrections.max_in_flight = 4;
+  Estimator est(test::hyq().robot, p);
+  std::mt19937_64 rng(14);
+  for (std::size_t k = 0; k <= 6000; ++k) est.tick(s[k].imu, s[k].joints);
+  const std::int64_t oldest = est.history().oldest();
+  const auto index_of = [&](std::int64_t seq) {
+    const TimeNs t = est.history().at(seq).time_ns;
+    for (std::size_t k = 0; k < s.size(); ++k)
+      if (s[k].truth.time_ns == t) return k;
+    return s.size();
+  };
+  EXPECT_EQ(est.attach_correction(test::aicp_from_truth(s, index_of(oldest + 1), 1, rng)),
+            AttachResult::kTooOld);
+  EXPECT_EQ(est.attach_correction(test::aicp_from_truth(s, index_of(oldest + 2), 2, rng)),
+            AttachResult::kAttached);
+  for (std::size_t k = 6001; k <= 6200; ++k) est.tick(s[k].imu, s[k].joints);
+  EXPECT_EQ(est.counters().corrections_applied, 1u);
+  EXPECT_EQ(est.counters().refilter_overruns, 0u);
+  // Fill the pool, restart, and attach again: nothing leaked, the ids are forgotten.
+  for (std::uint32_t i = 10; i < 14; ++i) {
+    EXPECT_EQ(est.attach_correction(test::aicp_from_truth(s, 6100 + i, i, rng)),
+              AttachResult::kAttached);
+  }
+  EXPECT_EQ(est.attach_correction(test::aicp_from_truth(s, 6190, 20, rng)),
+            AttachResult::kPoolFull);
+  est.start_at(est.posterior());
+  for (std::size_t k = 6201; k <= 6800; ++k) est.tick(s[k].imu, s[k].joints);
+  for (std::uint32_t i = 10; i < 14; ++i) {
+    EXPECT_EQ(est.attach_correction(test::aicp_from_truth(s, 6700 + i, i, rng)),
+              AttachResult::kAttached);
+  }
+}
+
 TEST(Refilter, AicpPositionYawIgnoresRollAndPitch) {
   // A pose whose roll is 5 deg off (10 sigma) but whose position and yaw are right: fused as full
   // orientation it fails its gate; fused as position + yaw it is applied.

@@ -36,6 +36,10 @@ class RecentCorrectionIds {
   explicit RecentCorrectionIds(int capacity) : ids_(static_cast<std::size_t>(capacity), kEmpty) {}
   [[nodiscard]] bool contains(CorrectionSource s, std::uint32_t seq) const;
   void insert(CorrectionSource s, std::uint32_t seq);
+  void clear() {
+    for (auto& id : ids_) id = kEmpty;
+    next_ = 0;
+  }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};

@@ -8,6 +8,7 @@ struct EstimatorCounters {
   std::uint64_t ticks = 0;
   // IMU input
   std::uint64_t imu_refused_non_finite = 0;
+  std::uint64_t imu_refused_out_of_range = 0;   // beyond imu_limits (a corrupt frame)
   std::uint64_t imu_refused_not_monotonic = 0;  // dt <= 0 (duplicate or reordered sample)
   std::uint64_t imu_gap_too_long = 0;           // dt > max_dt: not integrated, re-anchored
   std::uint64_t imu_late = 0;                   // dt > 1.5 nominal periods, integrated with true dt

@@ -12,6 +12,12 @@ struct ImuNoiseParams {
   double accel_bias_random_walk = 1e-5;  // m/s^3/sqrt(Hz)
 };
 
+/// Plausibility limits of one IMU sample: beyond them the frame is corrupt and is refused.
+struct ImuLimits {
+  double max_angular_rate = 35.0;     // rad/s (2000 deg/s, the range of common MEMS gyros)
+  double max_specific_force = 200.0;  // m/s^2 (about 20 g)
+};
+
 enum class BiasMode {
   kHold,      // biases are fixed after initialisation (paper §V: estimated while standing)
   kEstimate,  // biases are random walks estimated online by the EKF
@@ -88,6 +94,7 @@ struct CorrectionParams {
 struct EstimatorParams {
   double gravity = 9.80665;  // m/s^2, magnitude; world z points up
   ImuNoiseParams imu{};
+  ImuLimits imu_limits{};
   BiasMode bias_mode = BiasMode::kHold;
   InitParams init{};
   ContactParams contact{};
