@@ -100,6 +100,7 @@ void read_corrections(const MapReader& m, CorrectionParams& p) {
   }
   p.future_tolerance_s =
       m.number_or("future_tolerance_s", p.future_tolerance_s, Bound::kNonNegative);
+  if (p.future_tolerance_s > 10.0) m.fail_at("future_tolerance_s", "must be at most 10 s");
   if (auto v = m.find("max_in_flight")) p.max_in_flight = read_int_in(*v, 1, 4096, "in 1..4096");
   if (auto v = m.find("aicp_fusion")) {
     const std::string mode = v->string();

@@ -388,6 +388,7 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     slip_gate: 0.3
   gating: {chi2_1dof: 6.63, chi2_3dof: 11.34, chi2_4dof: 13.28, chi2_6dof: 16.81, max_consecutive_refusals: 20}
   corrections: {max_refilter_steps_per_tick: 12, future_tolerance_s: 0.1, max_in_flight: 32, aicp_fusion: position_yaw}
+  imu_limits: {max_angular_rate: 20.0, max_specific_force: 150.0}
 )";
   const std::string yaml = kBase.substr(0, kBase.find("estimator:")) + estimator;
   const EstimatorParams p = load_config_from_string(yaml, "all_keys.yaml").estimator;
@@ -435,6 +436,8 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_EQ(p.corrections.future_tolerance_s, 0.1);
   EXPECT_EQ(p.corrections.max_in_flight, 32);
   EXPECT_EQ(p.corrections.aicp_fusion, AicpFusion::kPositionYaw);
+  EXPECT_EQ(p.imu_limits.max_angular_rate, 20.0);
+  EXPECT_EQ(p.imu_limits.max_specific_force, 150.0);
 }
 
 TEST(ConfigErrors, ImpossibleCorrectionValues) {
@@ -459,6 +462,7 @@ TEST(ConfigErrors, ImpossibleCorrectionValues) {
             std::string::npos);
   EXPECT_NE(error_of("future_tolerance_s: -1").find("estimator.corrections.future_tolerance_s"),
             std::string::npos);
+  EXPECT_NE(error_of("future_tolerance_s: 100").find("must be at most 10 s"), std::string::npos);
 }
 
 TEST(ConfigOptional, JointDetails) {

@@ -153,6 +153,8 @@ TEST(HyqConfig, EstimatorSectionEqualsParamsDefaults) {
   EXPECT_EQ(p.corrections.future_tolerance_s, d.corrections.future_tolerance_s);
   EXPECT_EQ(p.corrections.max_in_flight, d.corrections.max_in_flight);
   EXPECT_EQ(p.corrections.aicp_fusion, d.corrections.aicp_fusion);
+  EXPECT_EQ(p.imu_limits.max_angular_rate, d.imu_limits.max_angular_rate);
+  EXPECT_EQ(p.imu_limits.max_specific_force, d.imu_limits.max_specific_force);
 }
 
 TEST(HyqConfig, FromStringGivesTheSameModel) {
