@@ -177,31 +177,30 @@ PropagationInput propagation_input() {
   return in;
 }
 
-// Baseline: a plain dense 15x15 Phi P Phi^T + Q.
-void BM_DenseCovariancePropagation(benchmark::State& state) {
+using PropagateFn = void (*)(Covariance&, const NominalState&, const ImuStepInput&, const Vec3&,
+                             const ImuNoiseParams&, bool);
+
+void run_propagation(benchmark::State& state, PropagateFn propagate) {
   PropagationInput in = propagation_input();
   const Covariance P0 = in.P;
   const ImuNoiseParams noise;
   const Vec3 g(0, 0, -9.80665);
   for (auto _ : state) {
     in.P = P0;
-    propagate_covariance_dense(in.P, in.x, in.u, g, noise, true);
+    propagate(in.P, in.x, in.u, g, noise, true);
     benchmark::DoNotOptimize(in.P.data());
   }
+}
+
+// Baseline: a plain dense 15x15 Phi P Phi^T + Q.
+void BM_DenseCovariancePropagation(benchmark::State& state) {
+  run_propagation(state, &propagate_covariance_dense);
 }
 BENCHMARK(BM_DenseCovariancePropagation);
 
 // What the tick uses: the block-sparse propagation.
 void BM_BlockSparseCovariancePropagation(benchmark::State& state) {
-  PropagationInput in = propagation_input();
-  const Covariance P0 = in.P;
-  const ImuNoiseParams noise;
-  const Vec3 g(0, 0, -9.80665);
-  for (auto _ : state) {
-    in.P = P0;
-    propagate_covariance(in.P, in.x, in.u, g, noise, true);
-    benchmark::DoNotOptimize(in.P.data());
-  }
+  run_propagation(state, &propagate_covariance);
 }
 BENCHMARK(BM_BlockSparseCovariancePropagation);
 

@@ -17,7 +17,7 @@ namespace legato {
 /// One foot's kinematics in the filter's body frame, prepared by the estimator.
 struct FootObservation {
   bool valid = false;                       // leg has fresh, finite joint data
-  Vec3 position = Vec3::Zero();             // x_b_f
+  Vec3 position = Vec3::Zero();             // contact point (foot centre - r n), body frame
   Vec3 velocity = Vec3::Zero();             // its velocity relative to the base
   Mat3 velocity_covariance = Mat3::Zero();  // from joint velocity noise: J Sigma_qdot J^T
   FootContact contact{};
