@@ -17,7 +17,7 @@ HOST_PKGS=(
   clang clang-format clang-tidy
   libeigen3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3
+  python3 python3-matplotlib python3-numpy
 )
 # Cross build for the aarch64 preset; its unit tests run under qemu-user. libyaml-cpp-dev cannot
 # be installed for two architectures at once, so the cross build takes the arm64 runtime library

@@ -1,7 +1,6 @@
 # hil_tests/sim: the simulated robot, world and sensors (the embedded default dataset).
-add_library(legato_sim STATIC
-  src/base_motion.cpp src/trot_gait.cpp src/leg_ik.cpp src/imu_profile.cpp src/robot_simulator.cpp
-  src/standing_pose.cpp src/leg_errors.cpp)
+file(GLOB LEGATO_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(legato_sim STATIC ${LEGATO_SIM_SOURCES})
 target_include_directories(legato_sim PUBLIC include)
 target_link_libraries(legato_sim PUBLIC legato_estimator PRIVATE legato_options)
 
@@ -12,4 +11,10 @@ target_compile_definitions(legato-sim PRIVATE LEGATO_SOURCE_DIR="${CMAKE_SOURCE_
 if(LEGATO_BUILD_TESTS)
   legato_add_test(NAME sim_leg_errors_test SOURCES tests/test_leg_errors.cpp
                   LIBS legato_sim legato_eval legato_config LABELS unit)
+  # World geometry, camera and LIDAR against closed-form geometry.
+  foreach(t world stereo_camera spinning_lidar)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.cpp)
+      legato_add_test(NAME sim_${t}_test SOURCES tests/test_${t}.cpp LIBS legato_sim LABELS unit)
+    endif()
+  endforeach()
 endif()

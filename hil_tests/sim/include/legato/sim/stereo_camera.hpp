@@ -1,0 +1,62 @@
+#pragma once
+// The Multisense SL stereo head (paper §III, Table I): a left grey image and the depth image its
+// FPGA computes by SGM, rendered by ray casting the textured world. 10 Hz, 1024 x 1024 by default,
+// depth noise sigma_z = k z^2, 125 ms from capture to availability, motion blur from the camera's
+// rotation during the exposure, ambient light of the world plus the robot's lamp.
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "legato/sim/world.hpp"
+
+namespace legato::sim {
+
+struct StereoCameraSpec {
+  int width = 1024;
+  int height = 1024;
+  double fx = 580.0, fy = 580.0;  // px (the SL's calibrations give 556-610)
+  double cx = 511.5, cy = 511.5;  // px
+  double baseline = 0.07;         // m (the depth image is the left camera's)
+  double rate_hz = 10.0;
+  double latency_s = 0.125;       // capture to availability on the perception computer
+  double exposure_s = 0.01;       // shutter time: blur = image motion over it
+  double depth_noise_k = 0.0064;  // sigma_z = k z^2 (SGM with 7 cm baseline)
+  double min_depth = 0.4, max_depth = 15.0;  // m; outside: no depth (0)
+  double read_noise = 2.0;        // grey levels, 1 sigma
+  double gain = 230.0;            // grey level of albedo 1 under full light
+  /// Camera pose in the base frame: optical frame z forward, x right, y down; looking ahead and
+  /// 15 deg down from the front of the base.
+  Mat3 R_base_cam = Mat3::Identity();
+  Vec3 t_base_cam = Vec3(0.45, 0.035, 0.1);
+  std::uint64_t seed = 3;
+  StereoCameraSpec();
+};
+
+struct CameraFrame {
+  std::int64_t capture_time_ns = 0;  // mid-exposure, control computer clock
+  std::int64_t arrival_time_ns = 0;  // capture + latency
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> grey;    // row-major, width * height
+  std::vector<float> depth;          // metres along the optical axis; 0 = no depth
+  double ambient = 1.0;              // the world's light level at capture
+  double blur_px = 0.0;              // largest image motion over the exposure
+};
+
+class StereoCamera {
+ public:
+  StereoCamera(const StereoCameraSpec& spec, const World& world);
+
+  /// Renders a frame seen from the camera at T_w_cam (rotation world <- optical frame), with the
+  /// camera's angular velocity in the optical frame for the motion blur, at time t_s of the run.
+  void render(const Mat3& R_w_cam, const Vec3& p_w_cam, const Vec3& angular_velocity_cam,
+              double t_s, CameraFrame& frame);
+  [[nodiscard]] const StereoCameraSpec& spec() const { return spec_; }
+
+ private:
+  StereoCameraSpec spec_;
+  const World& world_;
+  std::mt19937_64 rng_;
+  std::vector<float> radiance_;  // scratch: sharp image
+};
+
+}  // namespace legato::sim
