@@ -68,6 +68,7 @@ DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
                   seconds);
   }
   r.windows = static_cast<int>(xyz.size());
+  r.window_xyz = xyz;
   r.xyz = median(xyz);
   r.xy = median(xy);
   r.x = median(x);

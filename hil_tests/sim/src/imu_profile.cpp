@@ -15,6 +15,10 @@ ImuProfile mems_profile() {
   p.accel_noise_density = 9.8e-4;
   p.accel_bias_random_walk = 3.9e-4 / kRwWindow;
   p.accel_turn_on_bias = 3.9e-4;
+  p.gyro_scale_sigma = 5e-4;
+  p.accel_scale_sigma = 5e-4;
+  p.gyro_quantum = 600.0 * 3.14159265358979323846 / 180.0 / 65536.0;  // 1.6e-4 rad/s
+  p.accel_quantum = 16.0 * 9.80665 / 65536.0;                         // 2.4e-3 m/s^2
   return p;
 }
 
@@ -26,6 +30,10 @@ ImuProfile fog_profile() {
   p.accel_noise_density = 1.2e-3;
   p.accel_bias_random_walk = 4.9e-4 / kRwWindow;
   p.accel_turn_on_bias = 4.9e-4;
+  p.gyro_scale_sigma = 5e-5;
+  p.accel_scale_sigma = 3e-4;
+  p.gyro_quantum = 1e-7;
+  p.accel_quantum = 1e-5;
   return p;
 }
 

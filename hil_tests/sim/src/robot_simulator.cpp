@@ -51,6 +51,33 @@ RobotSimulator::RobotSimulator(const RobotModel& model,
   }
   gyro_bias_ = gaussian3(spec_.imu.gyro_turn_on_bias) + spec_.gyro_bias_offset;
   accel_bias_ = gaussian3(spec_.imu.accel_turn_on_bias) + spec_.accel_bias_offset;
+  // The true IMU mounting: the config's, rotated by the alignment residual.
+  const Vec3& m = spec_.errors.imu_mount_rpy;
+  model_.R_base_imu = model_.R_base_imu * rpy_to_matrix(m.x(), m.y(), m.z());
+  // Scale-factor errors of this IMU (from the calibration generator: the noise sequence does not
+  // depend on them).
+  for (int a = 0; a < 3; ++a) {
+    gyro_scale_[a] = spec_.imu.gyro_scale_sigma * n01(err_rng);
+    accel_scale_[a] = spec_.imu.accel_scale_sigma * n01(err_rng);
+  }
+  touchdown_time_.fill(-1e300);
+}
+
+void RobotSimulator::impact_vibration(double t, Vec3& accel, Vec3& gyro) const {
+  accel.setZero();
+  gyro.setZero();
+  const ImpactVibration& v = spec_.vibration;
+  if (v.decay_s <= 0.0 || (v.accel_amplitude == 0.0 && v.gyro_amplitude == 0.0)) return;
+  const double w = 2.0 * M_PI * v.frequency_hz;
+  for (int l = 0; l < model_.num_legs; ++l) {
+    const double s = t - touchdown_time_[static_cast<std::size_t>(l)];
+    if (s < 0.0 || s > 8.0 * v.decay_s) continue;
+    const double e = std::exp(-s / v.decay_s) * (std::cos(w * s) - std::sin(w * s) / (w * v.decay_s));
+    // Front legs pitch the trunk one way, hind legs the other; left and right roll it.
+    const double fore = l % 4 < 2 ? 1.0 : -1.0, left = l % 2 == 0 ? 1.0 : -1.0;
+    accel += v.accel_amplitude * e * Vec3(0.2 * fore, 0.1 * left, 1.0);
+    gyro += v.gyro_amplitude * e * Vec3(left, -fore, 0.0);
+  }
 }
 
 Vec3 RobotSimulator::gaussian3(double sigma) {
@@ -78,7 +105,10 @@ const SimSample& RobotSimulator::step() {
     FootState& f = feet[lu];
     const LegErrors& err = spec_.errors;
     if (f.stance) {
-      if (!was_stance_[lu]) roll_offset_[lu].setZero();  // touchdown
+      if (!was_stance_[lu]) {  // touchdown
+        roll_offset_[lu].setZero();
+        if (tick_ > 0) touchdown_time_[lu] = t;
+      }
       // Slip and soft-ground sinking of this stance (decided per stance, deterministically).
       Vec3 extra = Vec3::Zero(), extra_rate = Vec3::Zero();
       if (f.stride >= 0) {
@@ -167,9 +197,15 @@ const SimSample& RobotSimulator::step() {
       qd = joint_rates_for_foot_velocity(leg, q_[lu], foot_vel_b);
     }
     const Vec3 f_b = R_wb.transpose() * foot_force_w[lu];
-    // Motors hold the leg's weight and resist the ground: tau = tau_g - J^T f.
-    const LegJointVec tau =
-        leg_gravity_torque(leg, q_[lu], g_b) - k.foot_jacobian.transpose() * f_b;
+    // Motors hold the leg's weight and resist the ground: tau = tau_g - J^T f; plus the leg's own
+    // dynamics and actuator friction, which the estimator does not model.
+    LegJointVec tau = leg_gravity_torque(leg, q_[lu], g_b) - k.foot_jacobian.transpose() * f_b;
+    for (int j = 0; j < leg.num_joints; ++j) {
+      const double qdd = tick_ > 0 ? (qd[j] - previous_qd_[lu][j]) * spec_.rate_hz : 0.0;
+      tau[j] += spec_.errors.joint_inertia * qdd + spec_.errors.joint_viscous * qd[j] +
+                spec_.errors.joint_coulomb * std::tanh(qd[j] / 0.05);
+    }
+    previous_qd_[lu] = qd;
 
     LegJointSample& s = js.legs[lu];
     s.valid = true;
@@ -192,10 +228,20 @@ const SimSample& RobotSimulator::step() {
   const double sq = std::sqrt(spec_.rate_hz);  // white noise per sample: density * sqrt(rate)
   ImuSample& imu = out_.imu;
   imu.time_ns = t_ns;
-  imu.angular_rate =
-      R_wi.transpose() * w + gyro_bias_ + gaussian3(spec_.imu.gyro_noise_density * sq);
-  imu.specific_force = R_wi.transpose() * (a_imu - g_w) + accel_bias_ +
+  Vec3 vib_accel, vib_gyro;
+  impact_vibration(t, vib_accel, vib_gyro);
+  const Vec3 w_i = R_wi.transpose() * w + vib_gyro;
+  const Vec3 f_i = R_wi.transpose() * (a_imu - g_w) + vib_accel;
+  imu.angular_rate = w_i + gyro_scale_.cwiseProduct(w_i) + gyro_bias_ +
+                     gaussian3(spec_.imu.gyro_noise_density * sq);
+  imu.specific_force = f_i + accel_scale_.cwiseProduct(f_i) + accel_bias_ +
                        gaussian3(spec_.imu.accel_noise_density * sq);
+  auto quantise = [](Vec3& v, double q) {
+    if (q > 0.0)
+      for (int a = 0; a < 3; ++a) v[a] = q * std::round(v[a] / q);
+  };
+  quantise(imu.angular_rate, spec_.imu.gyro_quantum);
+  quantise(imu.specific_force, spec_.imu.accel_quantum);
 
   gt.time_ns = t_ns;
   gt.position = b.pose.position;

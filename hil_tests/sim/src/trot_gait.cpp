@@ -3,11 +3,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "legato/sim/world.hpp"
+
 namespace legato::sim {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 double min_jerk(double s) { return s * s * s * (10 - 15 * s + 6 * s * s); }
 }  // namespace
+
+GaitSpec trot_gait() { return GaitSpec{}; }
+
+GaitSpec crawl_gait() {
+  GaitSpec g;
+  g.duty_factor = 0.8;
+  g.swing_height = 0.1;
+  g.phase_offset = {0.25, 0.75, 0.0, 0.5, 0.0, 0.0};  // LF RF LH RH (config order)
+  g.load_ramp_fraction = 0.1;
+  return g;
+}
 
 TrotGait::TrotGait(const BaseMotion& motion, const GaitSpec& spec,
                    const std::array<Vec3, kMaxLegs>& nominal_feet_base, double foot_radius)
@@ -30,8 +43,14 @@ Vec3 TrotGait::foothold(int leg, long stride) const {
   const double t_ref = t_td < gait_start_ ? 0.0 : t_td + 0.5 * spec_.duty_factor * period_;
   const BasePose p = motion_.pose(t_ref);
   Vec3 f = p.position + p.rotation * nominal_[static_cast<std::size_t>(leg)];
-  f.z() = foot_radius_;  // flat ground at z = 0
-  return f;
+  const World* world = motion_.spec().world;
+  if (world == nullptr) {
+    f.z() = foot_radius_;  // flat ground at z = 0
+    return f;
+  }
+  // The sphere's centre stands one radius along the floor normal above the contact point.
+  const Vec3 contact(f.x(), f.y(), world->floor_height(f.x(), f.y()));
+  return contact + foot_radius_ * world->floor_normal(f.x(), f.y());
 }
 
 FootState TrotGait::foot_position_only(int leg, double t) const {

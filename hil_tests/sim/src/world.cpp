@@ -74,7 +74,8 @@ WorldSpec industrial_arena(double length) {
   const double x0 = w.x_min + 0.2 * L;
   w.ramps.push_back({x0, 2.0, 0.2});
   w.ramps.push_back({x0 + 3.0, 2.0, -0.2});
-  w.rock_beds.push_back({x0 + 6.0, std::min(x0 + 9.0, w.x_max - 2.5), -1.5, 1.5, 0.06, 0.15, 0.2});
+  if (x0 + 7.0 < w.x_max - 2.5)
+    w.rock_beds.push_back({x0 + 6.0, std::min(x0 + 9.0, w.x_max - 2.5), -1.5, 1.5, 0.06, 0.15, 0.2});
   add_shell(w, Texture::kPlainWall, Texture::kBrick);
   // Side walls of varied texture: posters and equipment along one side, plain along the other.
   for (double x = w.x_min + 1.0; x < w.x_max - 1.0; x += 4.0) {

@@ -28,6 +28,7 @@ inline sim::SimulatorSpec hyq_walk(double stand_s, double speed, double yaw_rate
   s.motion.yaw_rate = yaw_rate;
   s.imu = sim::ideal_profile();
   s.errors = sim::LegErrors::none();  // ideal legs: the tests add what they study
+  s.vibration = sim::ImpactVibration::none();
   return s;
 }
 

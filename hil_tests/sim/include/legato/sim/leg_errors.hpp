@@ -1,7 +1,10 @@
 #pragma once
-// Error sources of real legs, each with a knob and a default of the size a HyQ-class robot shows
-// (docs/simulator.md gives the reasons). All are on by default; LegErrors::none() turns them off.
+// Error sources of real legs and of the robot's calibration, each with a knob and a default of
+// the size a HyQ-class robot shows (docs/simulator.md gives the reasons). All are on by default;
+// LegErrors::none() turns them off.
 #include <cstdint>
+
+#include "legato/estimator/types.hpp"
 
 namespace legato::sim {
 
@@ -24,11 +27,23 @@ struct LegErrors {
   double soft_sink = 0.004;  // m
   double soft_fraction = 0.25;
   double soft_episode_s = 8.0;
+  /// Residual of the IMU-to-kinematics (base frame) alignment: the true mounting differs from
+  /// the config's by this roll, pitch, yaw. A machined mount and a gravity check leave about a
+  /// degree: nobody calibrates it against the legs' kinematics on a hydraulic trunk.
+  Vec3 imu_mount_rpy = Vec3(0.004, 0.015, 0.004);  // rad
+  /// Leg dynamics the estimator's static force model ignores (tau = tau_g - J^T f): each
+  /// joint's measured torque also carries the link inertia times the joint acceleration and
+  /// viscous + Coulomb friction of the hydraulic actuator.
+  double joint_inertia = 0.03;   // kg m^2, effective, per joint
+  double joint_viscous = 0.5;    // N m s / rad
+  double joint_coulomb = 1.0;    // N m (smoothed over 0.05 rad/s)
 
   static LegErrors none() {
     LegErrors e;
     e.encoder_offset_sigma = e.link_length_sigma = e.compliance = 0.0;
     e.slip_probability = e.soft_fraction = 0.0;
+    e.imu_mount_rpy.setZero();
+    e.joint_inertia = e.joint_viscous = e.joint_coulomb = 0.0;
     return e;
   }
 };

@@ -28,6 +28,17 @@ struct SlipSpec {
   Vec3 velocity_world = Vec3::Zero();
 };
 
+/// Structural vibration of the trunk after each touchdown, seen by the IMU and not by the legs:
+/// a decaying oscillation a(t) = A e^(-t/tau) (cos wt - sin wt / (w tau)), which integrates to
+/// zero velocity (it is vibration, not motion). Hydraulic HyQ trotting: a few m/s^2 at 60 Hz.
+struct ImpactVibration {
+  double accel_amplitude = 3.0;  // m/s^2 per touchdown, mostly vertical
+  double gyro_amplitude = 0.05;  // rad/s per touchdown, about the trunk's x and y
+  double frequency_hz = 60.0;
+  double decay_s = 0.015;
+  static ImpactVibration none() { return {0.0, 0.0, 60.0, 0.015}; }
+};
+
 struct SimulatorSpec {
   double rate_hz = 1000.0;
   /// Spherical feet roll on the ground in stance (no slip at the contact point): the foot centre
@@ -42,6 +53,7 @@ struct SimulatorSpec {
   ImuProfile imu{};
   JointSensorNoise joints{};
   SlipSpec slip{};
+  ImpactVibration vibration{};
   /// Deterministic bias offsets added to the random turn-on biases, and a gyro bias step.
   Vec3 accel_bias_offset = Vec3::Zero();
   Vec3 gyro_bias_offset = Vec3::Zero();
@@ -99,11 +111,17 @@ class RobotSimulator {
   std::array<Vec3, kMaxLegs> stance_extra_{};  // slip + sink offset of the current stance
   std::array<double, kMaxLegs> deflection_{};  // compliance deflection of the last tick
   std::array<LegJointVec, kMaxLegs> encoder_offset_{};
+  std::array<LegJointVec, kMaxLegs> previous_qd_{};
+  std::array<double, kMaxLegs> touchdown_time_{};  // last touchdown of each leg (s), -inf: none
+  Vec3 gyro_scale_ = Vec3::Zero(), accel_scale_ = Vec3::Zero();  // relative errors
+  Vec3 vibration_sign_ = Vec3::Ones();
   Vec3 gyro_bias_ = Vec3::Zero(), accel_bias_ = Vec3::Zero();
   long tick_ = 0;
   SimSample out_{};
 
   Vec3 gaussian3(double sigma);
+  /// Vibration of the trunk (IMU frame) from the recent touchdowns: accel, gyro.
+  void impact_vibration(double t, Vec3& accel, Vec3& gyro) const;
   static TrotGait make_gait(const RobotModel& model,
                             const std::array<LegJointVec, kMaxLegs>& nominal_q,
                             const BaseMotion& motion, const GaitSpec& gait);

@@ -18,12 +18,12 @@ struct StereoCameraSpec {
   double cx = 511.5, cy = 511.5;  // px
   double baseline = 0.07;         // m (the depth image is the left camera's)
   double rate_hz = 10.0;
-  double latency_s = 0.125;       // capture to availability on the perception computer
-  double exposure_s = 0.01;       // shutter time: blur = image motion over it
-  double depth_noise_k = 0.0064;  // sigma_z = k z^2 (SGM with 7 cm baseline)
+  double latency_s = 0.125;                  // capture to availability on the perception computer
+  double exposure_s = 0.01;                  // shutter time: blur = image motion over it
+  double depth_noise_k = 0.0064;             // sigma_z = k z^2 (SGM with 7 cm baseline)
   double min_depth = 0.4, max_depth = 15.0;  // m; outside: no depth (0)
-  double read_noise = 2.0;        // grey levels, 1 sigma
-  double gain = 230.0;            // grey level of albedo 1 under full light
+  double read_noise = 2.0;                   // grey levels, 1 sigma
+  double gain = 230.0;                       // grey level of albedo 1 under full light
   /// Camera pose in the base frame: optical frame z forward, x right, y down; looking ahead and
   /// 15 deg down from the front of the base.
   Mat3 R_base_cam = Mat3::Identity();
@@ -36,10 +36,10 @@ struct CameraFrame {
   std::int64_t capture_time_ns = 0;  // mid-exposure, control computer clock
   std::int64_t arrival_time_ns = 0;  // capture + latency
   int width = 0, height = 0;
-  std::vector<std::uint8_t> grey;    // row-major, width * height
-  std::vector<float> depth;          // metres along the optical axis; 0 = no depth
-  double ambient = 1.0;              // the world's light level at capture
-  double blur_px = 0.0;              // largest image motion over the exposure
+  std::vector<std::uint8_t> grey;  // row-major, width * height
+  std::vector<float> depth;        // metres along the optical axis; 0 = no depth
+  double ambient = 1.0;            // the world's light level at capture
+  double blur_px = 0.0;            // largest image motion over the exposure
 };
 
 class StereoCamera {
@@ -47,7 +47,14 @@ class StereoCamera {
   StereoCamera(const StereoCameraSpec& spec, const World& world);
 
   /// Renders a frame seen from the camera at T_w_cam (rotation world <- optical frame), with the
-  /// camera's angular velocity in the optical frame for the motion blur, at time t_s of the run.
+  /// camera's angular velocity in the optical frame for the motion blur, at time t_s of the run
+  /// (mid-exposure). The frame's times are t_s and t_s + latency in ns: a caller on the control
+  /// clock adds its start_ns. Grey: gain * albedo * light + read noise, with light = ambient *
+  /// (0.55 + 0.45 max(0, n.z)) + onboard_light * max(0, -n.ray) / max(d^2, 0.25) (the lamp at the
+  /// camera), blurred along each pixel's rotational flow over the exposure. Depth: z of the hit
+  /// in the optical frame, plus N(0, (k z^2)^2), 0 when nothing is hit or it falls outside
+  /// [min_depth, max_depth]. Deterministic from spec.seed and the sequence of calls; allocates
+  /// only when the frame's size changes.
   void render(const Mat3& R_w_cam, const Vec3& p_w_cam, const Vec3& angular_velocity_cam,
               double t_s, CameraFrame& frame);
   [[nodiscard]] const StereoCameraSpec& spec() const { return spec_; }

@@ -30,6 +30,11 @@ struct FootState {
   double swing_phase_rate = 0.0;   // 1/s
 };
 
+/// Trot of Experiment 1 and Logs 3-5: duty 0.6 (paper: 0.5-0.65), diagonal pairs.
+GaitSpec trot_gait();
+/// Crawl of Logs 1-2: one leg at a time, LH -> LF -> RH -> RF, duty 0.8.
+GaitSpec crawl_gait();
+
 class TrotGait {
  public:
   /// `nominal_feet_base` are the feet centres in the base frame in the standing posture.

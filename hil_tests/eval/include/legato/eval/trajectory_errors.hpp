@@ -1,0 +1,52 @@
+#pragma once
+// Trajectory errors beside the paper's DDT (eq. 10):
+//  - the pose error of eq. 11, dT = T_e T_c^-1, as translation ||dt|| and geodesic rotation
+//    angle of dR (paper §VII-B; T_c is the pose registered against the prior map, here the
+//    simulator's ground truth at the end of each full laser sweep);
+//  - ATE: RMSE of the positions after the rigid alignment (rotation + translation, no scale) of
+//    the estimate to the truth that minimises it (Horn's closed form, as evo's `ape -a`);
+//  - RPE: RMSE of the relative pose error over a fixed time step (as evo's `rpe --delta`).
+#include <vector>
+
+#include "legato/eval/ddt.hpp"
+
+namespace legato::eval {
+
+struct PoseError {
+  double translation_m = 0.0;
+  double rotation_deg = 0.0;
+};
+
+/// Eq. 11 for one pair of poses: dT = T_e T_c^-1.
+PoseError pose_error_eq11(const PosePoint& estimate, const PosePoint& correct);
+
+struct PoseErrorSummary {
+  int count = 0;
+  double translation_median_m = 0.0, translation_max_m = 0.0, translation_final_m = 0.0;
+  double rotation_median_deg = 0.0, rotation_max_deg = 0.0, rotation_final_deg = 0.0;
+  std::vector<double> times_s, translation_m, rotation_deg;  // each evaluated pose
+};
+
+/// Eq. 11 at every `period_s` (one full laser sweep) along two trajectories sampled at the same
+/// times. Throws std::invalid_argument if they differ in length.
+PoseErrorSummary pose_errors_eq11(const std::vector<PosePoint>& est,
+                                  const std::vector<PosePoint>& truth, double period_s);
+
+struct AbsoluteTrajectoryError {
+  double rmse_m = 0.0;
+  double max_m = 0.0;
+  Mat3 rotation = Mat3::Identity();  // alignment: truth ~ rotation * est + translation
+  Vec3 translation = Vec3::Zero();
+};
+AbsoluteTrajectoryError absolute_trajectory_error(const std::vector<PosePoint>& est,
+                                                  const std::vector<PosePoint>& truth);
+
+struct RelativePoseError {
+  double translation_rmse_m = 0.0;
+  double rotation_rmse_deg = 0.0;
+  int pairs = 0;
+};
+RelativePoseError relative_pose_error(const std::vector<PosePoint>& est,
+                                      const std::vector<PosePoint>& truth, double delta_s);
+
+}  // namespace legato::eval
