@@ -2,8 +2,11 @@
 #   make demo   set up, build, run the main job (the simulated robot through the estimator)
 #   make test   set up, build, run every test (release, ASan+UBSan, aarch64 under qemu-user)
 JOBS ?= 2
+DEMO_SCENARIO ?= exp1
 DEMO_SECONDS ?= 300
 OUT ?= out/demo
+# Debian's interpreter, where setup.sh installs matplotlib (a pyenv python3 on PATH may lack it).
+PYTHON ?= /usr/bin/python3
 
 .PHONY: all setup build demo test test-release test-asan test-aarch64 lint format bench clean
 
@@ -18,10 +21,14 @@ build-%:
 
 build: setup build-release
 
+# Experiment 1 (paper §VII-A) for 5 minutes with both IMUs: the table on the terminal, and
+# out/demo/report.md with results.json, trajectories and plots.
 demo: setup build-release
 	mkdir -p $(OUT)
-	./build/release/bin/legato-sim run --scenario stand-walk --duration $(DEMO_SECONDS) --imu both \
-	  --json $(OUT)/results.json --tum-dir $(OUT) | tee $(OUT)/report.md
+	./build/release/bin/legato-sim run --scenario $(DEMO_SCENARIO) --duration $(DEMO_SECONDS) \
+	  --imu both --out $(OUT)
+	$(PYTHON) hil_tests/eval/plot_run.py $(OUT)
+	@echo "make demo: report in $(OUT)/report.md"
 
 test: setup test-release test-asan test-aarch64 lint
 	@echo "make test: release, asan, aarch64 and lint all passed"

@@ -7,4 +7,9 @@ if(LEGATO_BUILD_TESTS)
   legato_add_test(NAME eval_ddt_test SOURCES tests/test_ddt.cpp LIBS legato_eval LABELS unit)
   legato_add_test(NAME eval_trajectory_errors_test SOURCES tests/test_trajectory_errors.cpp
                   LIBS legato_eval LABELS unit)
+  # The plots of a run (matplotlib from Debian's python3; skipped with 77 when it is missing).
+  add_test(NAME eval_plot_run_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_plot_run.sh)
+  set_tests_properties(eval_plot_run_test PROPERTIES LABELS sim SKIP_RETURN_CODE 77
+                       ENVIRONMENT "PYTHON=/usr/bin/python3")
 endif()

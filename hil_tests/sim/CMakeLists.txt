@@ -4,14 +4,19 @@ add_library(legato_sim STATIC ${LEGATO_SIM_SOURCES})
 target_include_directories(legato_sim PUBLIC include)
 target_link_libraries(legato_sim PUBLIC legato_estimator PRIVATE legato_options)
 
-add_executable(legato-sim tools/legato_sim_main.cpp)
+add_executable(legato-sim tools/legato_sim_main.cpp tools/run_scenario.cpp tools/run_report.cpp)
 target_link_libraries(legato-sim PRIVATE legato_sim legato_eval legato_config legato_options)
 target_compile_definitions(legato-sim PRIVATE LEGATO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(LEGATO_BUILD_TESTS)
+  # Experiment 1 through the estimator for 300 s per IMU: release only (label sim).
   legato_add_test(NAME sim_leg_errors_test SOURCES tests/test_leg_errors.cpp
-                  LIBS legato_sim legato_eval legato_config LABELS unit)
+                  LIBS legato_sim legato_eval legato_config LABELS sim)
   # World geometry, camera and LIDAR against closed-form geometry.
+  legato_add_test(NAME sim_simulator_test SOURCES tests/test_simulator.cpp
+                  LIBS legato_sim legato_config LABELS unit)
+  legato_add_test(NAME sim_dataset_test SOURCES tests/test_dataset.cpp
+                  LIBS legato_sim legato_config LABELS unit)
   foreach(t world stereo_camera spinning_lidar)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.cpp)
       legato_add_test(NAME sim_${t}_test SOURCES tests/test_${t}.cpp LIBS legato_sim LABELS unit)

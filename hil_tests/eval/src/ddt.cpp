@@ -55,6 +55,8 @@ DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
     const Vec3 d = body_relative_translation(truth[start], truth[k]) -
                    body_relative_translation(est[start], est[k]);
     xyz.push_back(100.0 * d.norm() / length);
+    r.window_end_s.push_back(static_cast<double>(truth[k].time_ns - truth.front().time_ns) *
+                             kNsToS);
     xy.push_back(100.0 * d.head<2>().norm() / length);
     x.push_back(100.0 * std::abs(d.x()) / length);
     y.push_back(100.0 * std::abs(d.y()) / length);

@@ -126,10 +126,10 @@ const SimSample& RobotSimulator::step() {
         const double t_touchdown = t - ph / ph_rate;
         const auto episode =
             static_cast<std::uint64_t>(std::max(0.0, t_touchdown / err.soft_episode_s));
-        if (hash_uniform(spec_.seed, 999, episode) < err.soft_fraction) {
-          extra.z() -= err.soft_sink * (ph * ph * ph * (10 - 15 * ph + 6 * ph * ph));
-          extra_rate.z() -= err.soft_sink * (30 * ph * ph * (1 - ph) * (1 - ph) * ph_rate);
-        }
+        double sink = err.stance_settle;
+        if (hash_uniform(spec_.seed, 999, episode) < err.soft_fraction) sink += err.soft_sink;
+        extra.z() -= sink * (ph * ph * ph * (10 - 15 * ph + 6 * ph * ph));
+        extra_rate.z() -= sink * (30 * ph * ph * (1 - ph) * (1 - ph) * ph_rate);
       }
       stance_extra_[lu] = extra;
       f.position_world += roll_offset_[lu] + extra;

@@ -1,5 +1,6 @@
-// The legs' error sources on by default make IMU-leg-odometry drift Z-dominated, as on the real
-// robot (paper Table II); with them off the same run drifts far less. Same seed, same noise.
+// The robot's error sources on by default make IMU-leg-odometry drift Z-dominated on Experiment 1,
+// of the size of the real robot's (paper Table II: KVH 3.27 cm/m, Z 3.08; Microstrain 3.63, Z
+// 3.47), and below those figures; with them off the same run drifts far less.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -9,42 +10,59 @@
 #include "legato/estimator/estimator.hpp"
 #include "legato/eval/ddt.hpp"
 #include "legato/sim/robot_simulator.hpp"
+#include "legato/sim/scenarios.hpp"
 #include "legato/sim/standing_pose.hpp"
 
 namespace legato::sim {
 namespace {
 
-eval::DdtResult run(const LegErrors& errors) {
+eval::DdtResult run(const LegErrors& errors, const ImuProfile& imu, double seconds) {
   const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  Scenario sc;
+  EXPECT_TRUE(make_scenario("exp1", standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
+  const World world(sc.world);
   SimulatorSpec s;
-  s.motion.start_position = Vec3(0, 0, standing_height(cfg.robot, cfg.nominal_q));
-  s.motion.forward_speed = 0.4;
-  s.imu = mems_profile();
+  s.motion = sc.motion;
+  s.motion.world = &world;
+  s.gait = sc.gait;
+  s.imu = imu;
   s.joints = {1e-4, 5e-3, 0.5};
   s.errors = errors;
   RobotSimulator simulator(cfg.robot, cfg.nominal_q, s);
-  Estimator est(cfg.robot, cfg.estimator);
+  EstimatorParams p = cfg.estimator;
+  p.imu.gyro_noise_density = imu.gyro_noise_density;
+  p.imu.accel_noise_density = imu.accel_noise_density;
+  Estimator est(cfg.robot, p);
   std::vector<eval::PosePoint> e, t;
-  for (long k = 0; k < 90000; ++k) {
+  const long n = std::lround(seconds * 1000.0);
+  for (long k = 0; k < n; ++k) {
     const SimSample& smp = simulator.step();
-    const BaseStateEstimate& p = est.tick(smp.imu, smp.joints);
-    if (p.status != EstimatorStatus::kRunning || k % 10 != 0) continue;
-    e.push_back({p.time_ns, p.position, p.orientation});
+    const BaseStateEstimate& pub = est.tick(smp.imu, smp.joints);
+    if (pub.status != EstimatorStatus::kRunning || k % 10 != 0) continue;
+    e.push_back({pub.time_ns, pub.position, pub.orientation});
     t.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
   }
   return eval::drift_per_distance_traveled(e, t);
 }
 
-TEST(LegErrors, DefaultErrorsGiveZDominatedDrift) {
-  const eval::DdtResult with = run(LegErrors{});
-  const eval::DdtResult without = run(LegErrors::none());
-  std::printf("DDT with leg errors: XYZ %.3f X %.3f Y %.3f Z %.3f; without: XYZ %.3f cm/m\n",
-              with.xyz, with.x, with.y, with.z, without.xyz);
-  EXPECT_GT(with.z, with.x);
-  EXPECT_GT(with.z, with.y);
-  EXPECT_GT(with.z, 0.5);     // cm/m: the error sources do show
-  EXPECT_LT(with.xyz, 3.63);  // and stay below the paper's MEMS IMU-LO figure
-  EXPECT_LT(without.xyz, 0.2 * with.xyz);
+TEST(RobotErrors, Experiment1DriftIsZDominatedAndOfThePapersSize) {
+  const struct {
+    const char* name;
+    ImuProfile imu;
+    double paper_xyz;
+  } imus[] = {{"fog", fog_profile(), 3.27}, {"mems", mems_profile(), 3.63}};
+  for (const auto& i : imus) {
+    const eval::DdtResult with = run(LegErrors{}, i.imu, 300.0);
+    std::printf("%s exp1 300 s: DDT XYZ %.3f (X %.3f Y %.3f Z %.3f) cm/m, yaw %.4f deg/s\n",
+                i.name, with.xyz, with.x, with.y, with.z, with.yaw_drift_deg_per_s);
+    EXPECT_GT(with.z, 3.0 * with.x) << i.name;
+    EXPECT_GT(with.z, 3.0 * with.y) << i.name;
+    EXPECT_GT(with.xyz, 0.75 * i.paper_xyz) << i.name;  // not easier than the real robot
+    EXPECT_LT(with.xyz, i.paper_xyz) << i.name;         // the target of the simulator issue
+  }
+  const eval::DdtResult without = run(LegErrors::none(), fog_profile(), 120.0);
+  std::printf("fog without robot errors: DDT XYZ %.3f cm/m\n", without.xyz);
+  EXPECT_LT(without.xyz, 0.1);
 }
 
 }  // namespace

@@ -1,41 +1,50 @@
-// legato-sim: runs a simulated HyQ through the estimator offline and reports the drift.
+// legato-sim: the simulated HyQ of the paper's experiments, through the estimator offline.
 //
-//   legato-sim run [--scenario stand-walk] [--duration S] [--imu mems|fog|both] [--seed N]
-//                  [--speed M_PER_S] [--config FILE] [--json FILE] [--tum-dir DIR]
+//   legato-sim list
+//   legato-sim run    --scenario S [--duration S] [--imu mems|fog|both] [--seed N] [--speed M/S]
+//                     [--config FILE] [--json FILE] [--out DIR] [--leg-errors all|none|LIST]
+//                     [--no-vibration]
+//   legato-sim record --scenario S --out DIR [--duration S] [--imu mems|fog] [--seed N]
+//                     [--camera-size WxH] [--camera-rate HZ] [--no-camera] [--no-lidar]
 //
-// The built-in scenario stands still (the estimator initialises), then trots forward at constant
-// velocity. What is evaluated is the online estimate: the predicted state published at each tick.
-#include <algorithm>
+// `run` evaluates the online estimate (the state published at each tick, paper Fig. 6 right) with
+// the paper's metrics; `record` writes the dataset format of docs/dataset.md.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "legato/config/load_config.hpp"
-#include "legato/estimator/estimator.hpp"
-#include "legato/eval/ddt.hpp"
-#include "legato/eval/drift.hpp"
-#include "legato/sim/robot_simulator.hpp"
+#include "legato/sim/dataset_writer.hpp"
+#include "legato/sim/scenarios.hpp"
 #include "legato/sim/standing_pose.hpp"
+#include "run_report.hpp"
+#include "run_scenario.hpp"
 
 namespace {
 
 using namespace legato;
 
 struct Options {
-  std::string scenario = "stand-walk";
-  double duration_s = 60.0;
+  std::string command;
+  std::string scenario = "exp1";
+  double duration_s = 0.0;
   std::string imu = "both";
   std::uint64_t seed = 1;
-  double speed = 0.4;
+  double speed = 0.0;
   std::string config = std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml";
   std::string json;
-  std::string tum_dir;
+  std::string out;
   std::string leg_errors = "all";
+  bool vibration = true;
+  int camera_width = 1024, camera_height = 1024;
+  double camera_rate = 10.0;
+  bool camera = true, lidar = true;
 };
 
-/// "all", "none", or a comma-separated list of sources: encoder, links, compliance, slips, soft.
+/// "all", "none", or a comma-separated list of sources.
 bool leg_errors_by_name(const std::string& names, sim::LegErrors& out) {
   const sim::LegErrors all{};
   out = sim::LegErrors::none();
@@ -48,166 +57,145 @@ bool leg_errors_by_name(const std::string& names, sim::LegErrors& out) {
   while (start <= names.size()) {
     const std::size_t end = std::min(names.find(',', start), names.size());
     const std::string name = names.substr(start, end - start);
-    if (name == "encoder")
+    if (name == "encoder") {
       out.encoder_offset_sigma = all.encoder_offset_sigma;
-    else if (name == "links")
+    } else if (name == "links") {
       out.link_length_sigma = all.link_length_sigma;
-    else if (name == "compliance")
+    } else if (name == "compliance") {
       out.compliance = all.compliance;
-    else if (name == "slips")
+    } else if (name == "slips") {
       out.slip_probability = all.slip_probability;
-    else if (name == "soft")
+    } else if (name == "soft") {
       out.soft_fraction = all.soft_fraction;
-    else
+    } else if (name == "settle") {
+      out.stance_settle = all.stance_settle;
+    } else if (name == "imu-mount") {
+      out.imu_mount_rpy = all.imu_mount_rpy;
+    } else if (name == "dynamics") {
+      out.joint_inertia = all.joint_inertia;
+      out.joint_viscous = all.joint_viscous;
+      out.joint_coulomb = all.joint_coulomb;
+    } else {
       return false;
+    }
     start = end + 1;
   }
   return true;
 }
 
-int usage(const char* why) {
+int usage(const std::string& why) {
   std::fprintf(
       stderr,
       "legato-sim: %s\n"
-      "usage: legato-sim run [--scenario stand-walk] [--duration S] [--imu mems|fog|both]\n"
-      "                      [--seed N] [--speed M_PER_S] [--config FILE] [--json FILE]\n"
-      "                      [--tum-dir DIR] [--leg-errors all|none|LIST]\n",
-      why);
+      "usage: legato-sim list\n"
+      "       legato-sim run --scenario S [--duration S] [--imu mems|fog|both] [--seed N]\n"
+      "                      [--speed M_PER_S] [--config FILE] [--json FILE] [--out DIR]\n"
+      "                      [--leg-errors all|none|LIST] [--no-vibration]\n"
+      "       legato-sim record --scenario S --out DIR [--duration S] [--imu mems|fog]\n"
+      "                      [--seed N] [--camera-size WxH] [--camera-rate HZ] [--no-camera]\n"
+      "                      [--no-lidar]\n"
+      "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, dynamics\n",
+      why.c_str());
   return 1;
 }
 
-struct RunResult {
-  std::string imu;
-  eval::DdtResult ddt;
-  eval::DriftSummary drift;
-  double velocity_rms = 0.0;
-  EstimatorCounters counters;
-};
-
-double yaw_of(const Quat& q) {
-  const Mat3 R = q.toRotationMatrix();
-  return std::atan2(R(1, 0), R(0, 0));
+bool parse_number(const std::string& v, double& out) {
+  char* end = nullptr;
+  out = std::strtod(v.c_str(), &end);
+  return end != v.c_str() && *end == '\0' && std::isfinite(out);
 }
 
-RunResult run_once(const config::LegatoConfig& cfg, const Options& o, const std::string& imu_name) {
-  sim::SimulatorSpec s;
-  s.motion.start_position = Vec3(0, 0, sim::standing_height(cfg.robot, cfg.nominal_q));
-  s.motion.stand_duration_s = 3.0;
-  s.motion.ramp_duration_s = 2.0;
-  s.motion.forward_speed = o.speed;
-  sim::imu_profile_by_name(imu_name, s.imu);
-  s.joints = {1e-4, 5e-3, 0.5};  // encoder 0.1 mrad, velocity 5 mrad/s, torque 0.5 N m
-  s.seed = o.seed;
-  leg_errors_by_name(o.leg_errors, s.errors);
-  sim::RobotSimulator simulator(cfg.robot, cfg.nominal_q, s);
-
-  EstimatorParams p = cfg.estimator;
-  p.imu.gyro_noise_density = s.imu.gyro_noise_density;
-  p.imu.accel_noise_density = s.imu.accel_noise_density;
-  Estimator est(cfg.robot, p);
-
-  std::vector<eval::TrajectoryPoint> est_traj, true_traj;
-  std::vector<eval::PosePoint> est_poses, true_poses;
-  const long n = std::lround(o.duration_s * s.rate_hz);
-  est_traj.reserve(static_cast<std::size_t>(n));
-  true_traj.reserve(static_cast<std::size_t>(n));
-  double sum_v2 = 0.0;
-  for (long k = 0; k < n; ++k) {
-    const sim::SimSample& smp = simulator.step();
-    BaseStateEstimate published;
-    est.tick(smp.imu, smp.joints, [&](const BaseStateEstimate& e) { published = e; });
-    if (published.status != EstimatorStatus::kRunning) continue;
-    est_traj.push_back({published.time_ns, published.position, yaw_of(published.orientation)});
-    true_traj.push_back({smp.truth.time_ns, smp.truth.position, yaw_of(smp.truth.orientation)});
-    if (k % 10 == 0) {  // 100 Hz is plenty for 10 s windows
-      est_poses.push_back({published.time_ns, published.position, published.orientation});
-      true_poses.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
+/// Returns an error message, empty on success.
+std::string parse(int argc, char** argv, Options& o) {
+  if (argc < 2) return "missing command (list, run or record)";
+  o.command = argv[1];
+  if (o.command != "list" && o.command != "run" && o.command != "record")
+    return "unknown command '" + o.command + "' (list, run or record)";
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--no-vibration") {
+      o.vibration = false;
+      continue;
     }
-    sum_v2 += (published.velocity - smp.truth.velocity_base).squaredNorm();
+    if (a == "--no-camera") {
+      o.camera = false;
+      continue;
+    }
+    if (a == "--no-lidar") {
+      o.lidar = false;
+      continue;
+    }
+    if (i + 1 >= argc) return "missing value for " + a;
+    const std::string v = argv[++i];
+    double x = 0.0;
+    if (a == "--scenario") {
+      o.scenario = v;
+    } else if (a == "--duration") {
+      if (!parse_number(v, x) || x < 12.0) return "--duration must be a number >= 12 (seconds)";
+      o.duration_s = x;
+    } else if (a == "--imu") {
+      o.imu = v;
+    } else if (a == "--seed") {
+      char* end = nullptr;
+      o.seed = std::strtoull(v.c_str(), &end, 10);
+      if (v.empty() || *end) return "--seed must be a non-negative integer";
+    } else if (a == "--speed") {
+      if (!parse_number(v, x) || x <= 0 || x > 1.0) return "--speed must be in (0, 1] m/s";
+      o.speed = x;
+    } else if (a == "--config") {
+      o.config = v;
+    } else if (a == "--leg-errors") {
+      o.leg_errors = v;
+    } else if (a == "--out") {
+      o.out = v;
+    } else if (a == "--json") {
+      o.json = v;
+    } else if (a == "--camera-rate") {
+      if (!parse_number(v, x) || x <= 0 || x > 100) return "--camera-rate must be in (0, 100] Hz";
+      o.camera_rate = x;
+    } else if (a == "--camera-size") {
+      int w = 0, h = 0;
+      char tail = 0;
+      if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 ||
+          w > 4096 || h > 4096)
+        return "--camera-size must be WxH with 16 <= W, H <= 4096";
+      o.camera_width = w;
+      o.camera_height = h;
+    } else {
+      return "unknown option " + a;
+    }
   }
-  RunResult r;
-  r.imu = imu_name;
-  r.drift = eval::drift_summary(est_traj, true_traj);
-  r.ddt = eval::drift_per_distance_traveled(est_poses, true_poses);
-  if (!o.tum_dir.empty()) {
-    eval::write_tum(est_poses, o.tum_dir + "/estimate_" + imu_name + ".tum");
-    eval::write_tum(true_poses, o.tum_dir + "/ground_truth_" + imu_name + ".tum");
-  }
-  r.velocity_rms = std::sqrt(sum_v2 / static_cast<double>(est_traj.size()));
-  r.counters = est.counters();
-  return r;
+  return {};
 }
 
-void write_json(const std::string& path, const std::vector<RunResult>& runs) {
-  std::ofstream out(path);
-  out << "{\"scenario\":\"stand-walk\",\"runs\":[";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& r = runs[i];
-    out << (i ? "," : "") << "{\"config\":\"imu-lo\",\"imu\":\"" << r.imu << "\""
-        << ",\"ddt_cm_per_m\":{\"xyz\":" << r.ddt.xyz << ",\"xy\":" << r.ddt.xy
-        << ",\"x\":" << r.ddt.x << ",\"y\":" << r.ddt.y << ",\"z\":" << r.ddt.z << "}"
-        << ",\"yaw_drift_deg_per_s\":" << r.ddt.yaw_drift_deg_per_s
-        << ",\"ddt_windows\":" << r.ddt.windows << ",\"distance_m\":" << r.drift.distance_m
-        << ",\"duration_s\":" << r.drift.duration_s
-        << ",\"end_drift_cm_per_m\":" << r.drift.drift_cm_per_m
-        << ",\"velocity_rms_m_per_s\":" << r.velocity_rms
-        << ",\"leg_odometry_updates\":" << r.counters.lo_updates
-        << ",\"leg_odometry_gated\":" << r.counters.lo_gated
-        << ",\"leg_odometry_forced\":" << r.counters.lo_forced
-        << ",\"feet_slip_rejected\":" << r.counters.feet_slip_rejected << "}";
+int list_scenarios() {
+  for (const auto& name : sim::scenario_names()) {
+    sim::Scenario s;
+    sim::make_scenario(name, 0.6, 0.0, s);
+    std::printf("%-10s %s\n", name.c_str(), s.description.c_str());
   }
-  out << "]}\n";
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) != "run") return usage("the first argument must be 'run'");
   Options o;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (i + 1 >= argc) return usage(("missing value for " + a).c_str());
-    const std::string v = argv[++i];
-    char* end = nullptr;
-    if (a == "--scenario")
-      o.scenario = v;
-    else if (a == "--duration") {
-      o.duration_s = std::strtod(v.c_str(), &end);
-      if (*end || o.duration_s < 8) return usage("--duration must be a number >= 8 (seconds)");
-    } else if (a == "--imu")
-      o.imu = v;
-    else if (a == "--seed") {
-      o.seed = std::strtoull(v.c_str(), &end, 10);
-      if (*end) return usage("--seed must be an integer");
-    } else if (a == "--speed") {
-      o.speed = std::strtod(v.c_str(), &end);
-      if (*end || o.speed < 0 || o.speed > 1.0) return usage("--speed must be in [0, 1] m/s");
-    } else if (a == "--config")
-      o.config = v;
-    else if (a == "--leg-errors")
-      o.leg_errors = v;
-    else if (a == "--tum-dir")
-      o.tum_dir = v;
-    else if (a == "--json")
-      o.json = v;
-    else
-      return usage(("unknown option " + a).c_str());
-  }
-  if (o.scenario != "stand-walk") {
-    return usage("only the built-in scenario 'stand-walk' exists until the simulator issue lands");
-  }
-  sim::LegErrors check;
-  if (!leg_errors_by_name(o.leg_errors, check)) {
-    return usage(
-        "--leg-errors must be all, none, or a list of encoder, links, compliance, slips, soft");
-  }
+  if (const std::string why = parse(argc, argv, o); !why.empty()) return usage(why);
+  if (o.command == "list") return list_scenarios();
+
+  sim::LegErrors errors;
+  if (!leg_errors_by_name(o.leg_errors, errors))
+    return usage("--leg-errors must be all, none, or a list of known sources");
   std::vector<std::string> imus;
-  if (o.imu == "both")
+  if (o.imu == "both" && o.command == "run")
     imus = {"mems", "fog"};
   else if (o.imu == "mems" || o.imu == "fog")
     imus = {o.imu};
+  else if (o.imu == "both")
+    imus = {"fog"};
   else
-    return usage("--imu must be mems, fog or both");
+    return usage("--imu must be mems, fog" + std::string(o.command == "run" ? " or both" : ""));
 
   config::LegatoConfig cfg;
   try {
@@ -216,44 +204,66 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "legato-sim: %s\n", e.what());
     return config::kConfigErrorExitCode;
   }
-
-  std::vector<RunResult> runs;
-  runs.reserve(imus.size());
-  for (const auto& imu : imus) runs.push_back(run_once(cfg, o, imu));
-
-  std::printf(
-      "\nlegato-sim: scenario stand-walk (stand 3 s, then trot at %.2f m/s), %.0f s, seed %llu\n",
-      o.speed, o.duration_s, static_cast<unsigned long long>(o.seed));
-  std::printf(
-      "online estimate (published predicted state) against ground truth; leg errors: %s\n\n",
-      o.leg_errors.c_str());
-  std::printf("DDT: paper eq. 10, 10 s windows, median; yaw drift: median absolute per second\n\n");
-  std::printf(
-      "| config | IMU  | DDT XYZ cm/m |    XY |     X |     Y |     Z | yaw deg/s |"
-      " distance m | vel RMS cm/s |\n");
-  std::printf(
-      "|--------|------|-------------:|------:|------:|------:|------:|----------:|"
-      "-----------:|-------------:|\n");
-  for (const auto& r : runs) {
-    std::printf(
-        "| IMU-LO | %-4s | %12.3f | %5.3f | %5.3f | %5.3f | %5.3f | %9.5f | %10.1f | %12.3f |\n",
-        r.imu.c_str(), r.ddt.xyz, r.ddt.xy, r.ddt.x, r.ddt.y, r.ddt.z, r.ddt.yaw_drift_deg_per_s,
-        r.drift.distance_m, 100.0 * r.velocity_rms);
+  sim::Scenario scenario;
+  const double height = sim::standing_height(cfg.robot, cfg.nominal_q);
+  if (!sim::make_scenario(o.scenario, height, o.speed, scenario)) {
+    std::string names;
+    for (const auto& n : sim::scenario_names()) names += (names.empty() ? "" : ", ") + n;
+    return usage("unknown scenario '" + o.scenario + "' (" + names + ")");
   }
-  std::printf(
-      "\npaper Table II (HyQ, real robot, IMU-LO): KVH 3.27 (XY 0.71, Z 3.08) cm/m, 0.019 deg/s;\n"
-      "  Microstrain 3.63 (XY 0.97, Z 3.47) cm/m, 0.119 deg/s\n");
-  std::printf(
-      "IMU-LO-VO, IMU-LO-AICP, IMU-LO-VO-AICP: not available yet (the estimator fuses delayed "
-      "corrections;\n  the VO and AICP producers and the simulated camera and LIDAR come with "
-      "later issues)\n");
-  std::printf(
-      "note: the built-in scenario (flat floor, no arenas, no camera or LIDAR yet) with the legs'\n"
-      "      error sources of docs/simulator.md; their sizes are estimates, not yet calibrated\n"
-      "      against the real robot (simulator issue).\n");
-  if (!o.json.empty()) {
-    write_json(o.json, runs);
-    std::printf("wrote %s\n", o.json.c_str());
+  const double duration =
+      o.duration_s > 0.0 ? std::min(o.duration_s, scenario.duration_s) : scenario.duration_s;
+
+  try {
+    if (o.command == "record") {
+      if (o.out.empty()) return usage("record needs --out DIR");
+      sim::DatasetOptions d;
+      d.duration_s = duration;
+      d.seed = o.seed;
+      d.imu = imus.front();
+      d.errors = errors;
+      d.camera = o.camera;
+      d.lidar = o.lidar;
+      d.camera_width = o.camera_width;
+      d.camera_height = o.camera_height;
+      d.camera_rate_hz = o.camera_rate;
+      const sim::DatasetSummary s = sim::record_dataset(cfg.robot, cfg.nominal_q, scenario, d, o.out);
+      std::printf(
+          "legato-sim: recorded %s (%.0f s) to %s: %ld IMU/joint samples, %ld camera frames "
+          "(%.2f s each), %ld LIDAR scans (%.2f ms each); %.1f s wall\n",
+          scenario.name.c_str(), duration, o.out.c_str(), s.imu_samples, s.camera_frames,
+          s.camera_frames ? s.render_s / static_cast<double>(s.camera_frames) : 0.0,
+          s.lidar_scans,
+          s.lidar_scans ? 1e3 * s.lidar_s / static_cast<double>(s.lidar_scans) : 0.0, s.wall_s);
+      return 0;
+    }
+
+    tools::RunOptions ro;
+    ro.duration_s = duration;
+    ro.seed = o.seed;
+    ro.errors = errors;
+    ro.vibration = o.vibration;
+    std::vector<tools::RunResult> runs;
+    runs.reserve(imus.size());
+    for (const auto& imu : imus) runs.push_back(tools::run_scenario(cfg, scenario, imu, ro));
+    tools::ReportContext ctx{&scenario, duration, o.seed, o.leg_errors};
+    std::printf("\n");
+    tools::print_tables(stdout, ctx, runs);
+    if (!o.out.empty()) {
+      std::filesystem::create_directories(o.out);
+      for (const auto& r : runs) tools::write_run_files(o.out, ctx, r);
+      tools::write_json(o.out + "/results.json", ctx, runs);
+      tools::write_report_md(o.out, ctx, runs);
+      std::printf("\nwrote %s/results.json, %s/report.md and per-IMU trajectories\n",
+                  o.out.c_str(), o.out.c_str());
+    }
+    if (!o.json.empty()) {
+      tools::write_json(o.json, ctx, runs);
+      std::printf("wrote %s\n", o.json.c_str());
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "legato-sim: %s\n", e.what());
+    return 1;
   }
   return 0;
 }

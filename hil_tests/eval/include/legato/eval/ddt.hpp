@@ -29,7 +29,8 @@ struct DdtResult {
   double xyz = 0.0, xy = 0.0, x = 0.0, y = 0.0, z = 0.0;  // cm per m, medians
   double yaw_drift_deg_per_s = 0.0;                       // median
   int windows = 0;
-  std::vector<double> window_xyz;  // DDT XYZ of every window, cm/m (for histograms)
+  std::vector<double> window_xyz;    // DDT XYZ of every window, cm/m (for histograms)
+  std::vector<double> window_end_s;  // end of each window, s since the first sample
 };
 
 /// `est` and `truth` sampled at the same times (same length). Throws std::invalid_argument if not.

@@ -20,13 +20,17 @@ struct LegErrors {
   double compliance = 5e-6;  // m/N
   /// Foot slips: a stance slides by up to slip_max (uniform, horizontal, random direction) over
   /// its first 30 % with this probability.
-  double slip_probability = 0.05;
-  double slip_max = 0.03;  // m
+  double slip_probability = 0.25;
+  double slip_max = 0.04;  // m
   /// Soft-terrain episodes (mats, gravel): a stance foot sinks by soft_sink over its stance.
   /// Episodes of soft_episode_s, a soft_fraction of them soft (drawn per episode).
   double soft_sink = 0.004;  // m
   double soft_fraction = 0.25;
   double soft_episode_s = 8.0;
+  /// Every stance foot also settles into the floor by stance_settle over its stance: the rubber
+  /// foot pad creeps under the load and floor mats and joints give. Seen by the legs as the base
+  /// rising: the Z drift of Table II.
+  double stance_settle = 0.0016;  // m
   /// Residual of the IMU-to-kinematics (base frame) alignment: the true mounting differs from
   /// the config's by this roll, pitch, yaw. A machined mount and a gravity check leave about a
   /// degree: nobody calibrates it against the legs' kinematics on a hydraulic trunk.
@@ -41,7 +45,7 @@ struct LegErrors {
   static LegErrors none() {
     LegErrors e;
     e.encoder_offset_sigma = e.link_length_sigma = e.compliance = 0.0;
-    e.slip_probability = e.soft_fraction = 0.0;
+    e.slip_probability = e.soft_fraction = e.stance_settle = 0.0;
     e.imu_mount_rpy.setZero();
     e.joint_inertia = e.joint_viscous = e.joint_coulomb = 0.0;
     return e;

@@ -1,0 +1,199 @@
+#!/usr/bin/env python3
+"""Plot one legato-sim output directory as PNG files.
+
+Usage: python3 hil_tests/eval/plot_run.py OUT_DIR
+Inputs (written by legato-sim):
+  OUT_DIR/results.json            {"scenario": ..., "runs": [{"imu": "mems"|"fog",
+                                   "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]}
+  OUT_DIR/<imu>/estimate.tum      TUM rows "t x y z qx qy qz qw" (s, m, world<-base)
+  OUT_DIR/<imu>/ground_truth.tum  same timestamps as estimate.tum
+  OUT_DIR/<imu>/ddt_windows.csv   end_time_s,ddt_xyz_cm_per_m (one row per 10 s window)
+  OUT_DIR/<imu>/eq11.csv          optional: time_s,translation_m,rotation_deg
+Outputs (in OUT_DIR, overwritten):
+  top_view.png         x-y trajectories: ground truth and each IMU's estimate
+  error_over_time.png  position error x, y, z, norm and yaw error (deg) against time
+  ddt_histogram.png    per-window DDT XYZ per IMU, run medians and the paper's IMU-LO figures
+  eq11.png             only if some eq11.csv exists: eq. 11 translation/rotation error
+Exit codes: 0 success, 2 missing or malformed input, 1 missing numpy/matplotlib or write error.
+"""
+import json
+import math
+import os
+import sys
+import warnings
+
+try:
+    import numpy as np
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:
+    sys.exit(f"plot_run.py: error: {e} (apt install python3-numpy python3-matplotlib)")
+
+PROG, MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6), 110
+COLOURS = {"mems": "tab:red", "fog": "tab:blue"}
+LABELS = {"mems": "MEMS", "fog": "FOG"}
+PAPER_DDT = {"fog": ("paper IMU-LO KVH 1775 FOG", 3.27),
+             "mems": ("paper IMU-LO Microstrain MEMS", 3.63)}
+
+
+class InputError(Exception):
+    """Missing or malformed input: reported as one line, exit code 2."""
+
+
+def load_table(path, ncols, header=None):
+    """Numeric table with ncols columns; '#' lines are comments, a CSV header must match."""
+    if not os.path.isfile(path):
+        raise InputError(f"missing {path}")
+    try:
+        with open(path, encoding="utf-8") as f:
+            if header is not None and f.readline().strip() != header:
+                raise InputError(f"{path}: the first line must be '{header}'")
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # loadtxt warns on files without rows
+                data = np.loadtxt(f, delimiter="," if header else None, ndmin=2)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise InputError(f"{path}: not a numeric table ({str(e).splitlines()[0][:80]})")
+    if data.size == 0:
+        return np.zeros((0, ncols))
+    if data.shape[1] != ncols:
+        raise InputError(f"{path}: expected {ncols} columns, got {data.shape[1]}")
+    if not np.all(np.isfinite(data)):
+        raise InputError(f"{path}: contains non-finite values")
+    return data
+
+
+def load_run(out_dir, run):
+    if not isinstance(run, dict) or run.get("imu") not in COLOURS:
+        raise InputError('results.json: each run needs "imu": "mems" or "fog"')
+    imu, d = run["imu"], os.path.join(out_dir, run["imu"])
+    try:
+        median = float(run["ddt_cm_per_m"]["xyz"])
+    except (KeyError, TypeError, ValueError):
+        raise InputError(f"results.json: run '{imu}' lacks a numeric ddt_cm_per_m.xyz")
+    est = load_table(os.path.join(d, "estimate.tum"), 8)
+    gt = load_table(os.path.join(d, "ground_truth.tum"), 8)
+    if len(est) == 0 or len(est) != len(gt) or not np.allclose(est[:, 0], gt[:, 0], atol=1e-6):
+        raise InputError(f"{d}: estimate.tum and ground_truth.tum need the same timestamps")
+    ddt = load_table(os.path.join(d, "ddt_windows.csv"), 2, "end_time_s,ddt_xyz_cm_per_m")
+    eq11_path, eq11 = os.path.join(d, "eq11.csv"), None
+    if os.path.exists(eq11_path):  # Experiment 2 scenarios only
+        eq11 = load_table(eq11_path, 3, "time_s,translation_m,rotation_deg")
+    return {"imu": imu, "median": median, "est": est, "gt": gt, "ddt": ddt[:, 1], "eq11": eq11}
+
+
+def load_results(out_dir):
+    if not os.path.isdir(out_dir):
+        raise InputError(f"{out_dir} is not a directory")
+    path = os.path.join(out_dir, "results.json")
+    if not os.path.isfile(path):
+        raise InputError(f"missing {path}")
+    try:
+        with open(path, encoding="utf-8") as f:
+            res = json.load(f)
+    except (ValueError, UnicodeDecodeError) as e:
+        raise InputError(f"{path}: invalid JSON ({e})")
+    if not isinstance(res, dict) or not isinstance(res.get("runs"), list) or not res["runs"]:
+        raise InputError(f'{path}: needs a non-empty "runs" list')
+    runs = [load_run(out_dir, r) for r in res["runs"]]
+    if len({r["imu"] for r in runs}) != len(runs):
+        raise InputError(f"{path}: more than one run per IMU")
+    return str(res.get("scenario", "?")), runs
+
+
+def decimate(a):
+    """At most about MAX_POINTS rows, keeping the last one."""
+    step = math.ceil(len(a) / MAX_POINTS)
+    return a if step <= 1 else np.vstack([a[::step], a[-1:]])
+
+
+def yaw(q):  # q columns: qx qy qz qw
+    x, y, z, w = q.T
+    return np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def save(fig, out_dir, name, *axes, legend_size=None):
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=legend_size)
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    print(f"{PROG}: wrote {path}")
+
+
+def plot_all(out_dir, scenario, runs):
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    gt = decimate(runs[0]["gt"])
+    ax.plot(gt[:, 1], gt[:, 2], color="black", lw=1.5, label="ground truth")
+    for r in runs:
+        e = decimate(r["est"])
+        ax.plot(e[:, 1], e[:, 2], color=COLOURS[r["imu"]], lw=1,
+                label=f"estimate ({LABELS[r['imu']]})")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{scenario}: top view")
+    save(fig, out_dir, "top_view.png", ax)
+
+    fig, axes = plt.subplots(2, len(runs), figsize=FIGSIZE, sharex="col", squeeze=False)
+    for col, r in enumerate(runs):
+        est, gt, top, bottom = r["est"], r["gt"], axes[0, col], axes[1, col]
+        err = est[:, 1:4] - gt[:, 1:4]
+        dyaw = (np.degrees(yaw(est[:, 4:8]) - yaw(gt[:, 4:8])) + 180.0) % 360.0 - 180.0
+        d = decimate(np.column_stack([est[:, 0], err, np.linalg.norm(err, axis=1), dyaw]))
+        for i, name in enumerate(["x", "y", "z"]):
+            top.plot(d[:, 0], d[:, 1 + i], lw=1, label=name)
+        top.plot(d[:, 0], d[:, 4], color="black", lw=1.5, label="norm")
+        top.set(ylabel="position error [m]", title=f"{LABELS[r['imu']]}: estimate - truth")
+        bottom.plot(d[:, 0], d[:, 5], color=COLOURS[r["imu"]], lw=1, label="yaw")
+        bottom.set(xlabel="time [s]", ylabel="yaw error [deg]")
+    fig.suptitle(f"{scenario}: error over time")
+    save(fig, out_dir, "error_over_time.png", *axes.flat, legend_size="small")
+
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    values = np.concatenate([r["ddt"] for r in runs])
+    bins = np.histogram_bin_edges(values, bins=30) if values.size else 10
+    for r in runs:
+        c, lab, n = COLOURS[r["imu"]], LABELS[r["imu"]], r["ddt"].size
+        if n:
+            ax.hist(r["ddt"], bins=bins, color=c, alpha=0.45, label=f"{lab} windows (n={n})")
+        ax.axvline(r["median"], color=c, ls="--", lw=2,
+                   label=f"{lab} median {r['median']:.3g} cm/m")
+    for imu, (lab, v) in PAPER_DDT.items():
+        ax.axvline(v, color=COLOURS[imu], ls=":", lw=2, label=f"{lab}: {v} cm/m")
+    ax.set(xlabel="DDT XYZ per 10 s window [cm/m]", ylabel="windows",
+           title=f"{scenario}: DDT XYZ")
+    save(fig, out_dir, "ddt_histogram.png", ax, legend_size="small")
+
+    with_eq11 = [r for r in runs if r["eq11"] is not None]
+    if with_eq11:
+        fig, (tr, rot) = plt.subplots(2, 1, figsize=FIGSIZE, sharex=True)
+        for r in with_eq11:
+            e = decimate(r["eq11"])
+            kw = dict(color=COLOURS[r["imu"]], lw=1, marker=".", ms=3, label=LABELS[r["imu"]])
+            tr.plot(e[:, 0], e[:, 1], **kw)
+            rot.plot(e[:, 0], e[:, 2], **kw)
+        tr.set(ylabel="translation error [m]", title=f"{scenario}: eq. 11 pose error per sweep")
+        rot.set(xlabel="time [s]", ylabel="rotation error [deg]")
+        save(fig, out_dir, "eq11.png", tr, rot)
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(f"usage: {PROG} OUT_DIR", file=sys.stderr)
+        return 2
+    try:
+        scenario, runs = load_results(argv[1])
+    except (InputError, OSError) as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+    try:
+        plot_all(argv[1], scenario, runs)
+    except OSError as e:
+        print(f"{PROG}: error: cannot write plots: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

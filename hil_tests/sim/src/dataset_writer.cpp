@@ -1,0 +1,284 @@
+#include "legato/sim/dataset_writer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "legato/sim/robot_simulator.hpp"
+#include "legato/sim/spinning_lidar.hpp"
+#include "legato/sim/world.hpp"
+
+namespace legato::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// An fopen'ed file that closes itself and reports write errors.
+class File {
+ public:
+  File(const std::string& path, const char* mode) : path_(path), f_(std::fopen(path.c_str(), mode)) {
+    if (f_ == nullptr) throw std::runtime_error("record_dataset: cannot write " + path);
+  }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  ~File() {
+    if (f_ != nullptr) std::fclose(f_);
+  }
+  std::FILE* get() { return f_; }
+  void close() {
+    const bool bad = std::ferror(f_) != 0;
+    const bool close_failed = std::fclose(f_) != 0;
+    f_ = nullptr;
+    if (bad || close_failed) throw std::runtime_error("record_dataset: write failed: " + path_);
+  }
+
+ private:
+  std::string path_;
+  std::FILE* f_;
+};
+
+void write_pgm8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& px) {
+  File f(path, "wb");
+  std::fprintf(f.get(), "P5\n%d %d\n255\n", w, h);
+  std::fwrite(px.data(), 1, px.size(), f.get());
+  f.close();
+}
+
+void write_pgm16_mm(const std::string& path, int w, int h, const std::vector<float>& depth,
+                    std::vector<std::uint8_t>& scratch) {
+  scratch.resize(depth.size() * 2);
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const double mm = std::round(static_cast<double>(depth[i]) * 1000.0);
+    const auto v = static_cast<std::uint16_t>(std::clamp(mm, 0.0, 65535.0));
+    scratch[2 * i] = static_cast<std::uint8_t>(v >> 8);  // PGM 16-bit is big-endian
+    scratch[2 * i + 1] = static_cast<std::uint8_t>(v & 0xff);
+  }
+  File f(path, "wb");
+  std::fprintf(f.get(), "P5\n%d %d\n65535\n", w, h);
+  std::fwrite(scratch.data(), 1, scratch.size(), f.get());
+  f.close();
+}
+
+void write_f32_le(std::FILE* f, const std::vector<float>& v) {
+  for (float x : v) {
+    std::uint32_t bits = 0;
+    static_assert(sizeof(bits) == sizeof(x));
+    std::memcpy(&bits, &x, sizeof(bits));
+    const std::uint8_t b[4] = {static_cast<std::uint8_t>(bits), static_cast<std::uint8_t>(bits >> 8),
+                               static_cast<std::uint8_t>(bits >> 16),
+                               static_cast<std::uint8_t>(bits >> 24)};
+    std::fwrite(b, 1, 4, f);
+  }
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+DatasetSummary record_dataset(const RobotModel& model,
+                              const std::array<LegJointVec, kMaxLegs>& nominal_q,
+                              const Scenario& scenario, const DatasetOptions& o,
+                              const std::string& dir) {
+  const auto wall0 = Clock::now();
+  DatasetSummary sum;
+  const World world(scenario.world);
+  SimulatorSpec s;
+  s.motion = scenario.motion;
+  s.motion.world = &world;
+  s.gait = scenario.gait;
+  if (!imu_profile_by_name(o.imu, s.imu))
+    throw std::runtime_error("record_dataset: unknown IMU profile " + o.imu);
+  s.joints = {1e-4, 5e-3, 0.5};
+  s.seed = o.seed;
+  s.errors = o.errors;
+  RobotSimulator sim(model, nominal_q, s);
+  const double duration = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
+  const long n = std::lround(duration * s.rate_hz);
+
+  std::filesystem::create_directories(dir);
+  StereoCameraSpec cam_spec;
+  cam_spec.width = o.camera_width;
+  cam_spec.height = o.camera_height;
+  cam_spec.cx = 0.5 * (o.camera_width - 1);
+  cam_spec.cy = 0.5 * (o.camera_height - 1);
+  cam_spec.fx = cam_spec.fy = 580.0 * o.camera_width / 1024.0;
+  cam_spec.rate_hz = o.camera_rate_hz;
+  cam_spec.seed = o.seed ^ 0x63616dULL;
+  SpinningLidarSpec lidar_spec;
+  lidar_spec.spindle_rpm = scenario.lidar_rpm;
+  lidar_spec.seed = o.seed ^ 0x6c6964ULL;
+  WorldSpec lit = scenario.world;
+  if (!scenario.onboard_light) lit.onboard_light = 0.0;
+  const World camera_world(lit);
+  StereoCamera camera(cam_spec, camera_world);
+  SpinningLidar lidar(lidar_spec, world);
+
+  {
+    File meta(dir + "/dataset.yaml", "w");
+    std::FILE* f = meta.get();
+    std::fprintf(f, "# legato dataset (docs/dataset.md)\nformat_version: 1\n");
+    std::fprintf(f, "scenario: %s\ndescription: \"%s\"\nworld: %s\n", scenario.name.c_str(),
+                 scenario.description.c_str(), scenario.world.name.c_str());
+    std::fprintf(f, "seed: %llu\nimu_profile: %s\nduration_s: %.3f\n",
+                 static_cast<unsigned long long>(o.seed), o.imu.c_str(), duration);
+    std::fprintf(f, "start_time_ns: %lld\nimu_rate_hz: %.1f\njoint_rate_hz: %.1f\n",
+                 static_cast<long long>(s.start_time_ns), s.rate_hz, s.rate_hz);
+    std::fprintf(f, "legs: [");
+    for (int l = 0; l < model.num_legs; ++l)
+      std::fprintf(f, "%s%s", l ? ", " : "", std::string(model.legs[static_cast<std::size_t>(l)].name_view()).c_str());
+    std::fprintf(f, "]\n");
+    if (o.camera) {
+      const Mat3& R = cam_spec.R_base_cam;
+      std::fprintf(f,
+                   "camera:\n  width: %d\n  height: %d\n  fx: %.4f\n  fy: %.4f\n  cx: %.4f\n"
+                   "  cy: %.4f\n  baseline_m: %.3f\n  rate_hz: %.2f\n  latency_s: %.3f\n"
+                   "  depth_noise_k: %.5f\n  t_base_cam: [%.4f, %.4f, %.4f]\n"
+                   "  R_base_cam: [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f]\n",
+                   cam_spec.width, cam_spec.height, cam_spec.fx, cam_spec.fy, cam_spec.cx,
+                   cam_spec.cy, cam_spec.baseline, cam_spec.rate_hz, cam_spec.latency_s,
+                   cam_spec.depth_noise_k, cam_spec.t_base_cam.x(), cam_spec.t_base_cam.y(),
+                   cam_spec.t_base_cam.z(), R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2),
+                   R(2, 0), R(2, 1), R(2, 2));
+    }
+    if (o.lidar) {
+      std::fprintf(f,
+                   "lidar:\n  scan_rate_hz: %.1f\n  beams: %d\n  fov_rad: %.9f\n"
+                   "  min_range_m: %.2f\n  max_range_m: %.1f\n  range_sigma_m: %.3f\n"
+                   "  spindle_rpm: %.1f\n  t_base_spindle: [%.4f, %.4f, %.4f]\n",
+                   lidar_spec.scan_rate_hz, lidar_spec.beams, lidar_spec.fov_rad,
+                   lidar_spec.min_range, lidar_spec.max_range, lidar_spec.range_sigma,
+                   lidar_spec.spindle_rpm, lidar_spec.t_base_spindle.x(),
+                   lidar_spec.t_base_spindle.y(), lidar_spec.t_base_spindle.z());
+    }
+    meta.close();
+  }
+
+  File imu_f(dir + "/imu.csv", "w"), joints_f(dir + "/joints.csv", "w");
+  File gt_f(dir + "/ground_truth.csv", "w"), tum_f(dir + "/ground_truth.tum", "w");
+  std::fprintf(imu_f.get(), "time_ns,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n");
+  std::fprintf(joints_f.get(), "time_ns");
+  for (int l = 0; l < model.num_legs; ++l) {
+    const LegModel& leg = model.legs[static_cast<std::size_t>(l)];
+    for (int j = 0; j < leg.num_joints; ++j)
+      for (const char* q : {"q", "qd", "tau"})
+        std::fprintf(joints_f.get(), ",%s_%d_%s", std::string(leg.name_view()).c_str(), j, q);
+  }
+  std::fprintf(joints_f.get(), "\n");
+  std::fprintf(gt_f.get(), "time_ns,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz");
+  for (int l = 0; l < model.num_legs; ++l)
+    std::fprintf(gt_f.get(), ",stance_%s",
+                 std::string(model.legs[static_cast<std::size_t>(l)].name_view()).c_str());
+  std::fprintf(gt_f.get(), "\n");
+  std::fprintf(tum_f.get(), "# timestamp tx ty tz qx qy qz qw\n");
+
+  std::unique_ptr<File> frames_f, scans_f, ranges_f;
+  if (o.camera) {
+    std::filesystem::create_directories(dir + "/camera/grey");
+    std::filesystem::create_directories(dir + "/camera/depth");
+    frames_f = std::make_unique<File>(dir + "/camera/frames.csv", "w");
+    std::fprintf(frames_f->get(), "index,capture_ns,arrival_ns,ambient,blur_px,grey,depth\n");
+  }
+  if (o.lidar) {
+    std::filesystem::create_directories(dir + "/lidar");
+    scans_f = std::make_unique<File>(dir + "/lidar/scans.csv", "w");
+    ranges_f = std::make_unique<File>(dir + "/lidar/ranges.f32", "wb");
+    std::fprintf(scans_f->get(),
+                 "index,start_ns,beam_period_ns,spindle_angle_start_rad,spindle_rate_rad_s,beams\n");
+  }
+  const BaseMotion& motion = sim.motion();
+  const BasePoseAt pose_at = [&motion](double t, Mat3& R, Vec3& p) {
+    const BasePose bp = motion.pose(t);
+    R = bp.rotation;
+    p = bp.position;
+  };
+  CameraFrame frame;
+  LidarScan scan;
+  std::vector<std::uint8_t> scratch;
+  const long camera_every = std::lround(s.rate_hz / o.camera_rate_hz);
+  const long lidar_every = std::lround(s.rate_hz / lidar_spec.scan_rate_hz);
+  for (long k = 0; k < n; ++k) {
+    const SimSample& smp = sim.step();
+    const double t = static_cast<double>(k) / s.rate_hz;
+    const ImuSample& imu = smp.imu;
+    std::fprintf(imu_f.get(), "%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                 static_cast<long long>(imu.time_ns), imu.angular_rate.x(), imu.angular_rate.y(),
+                 imu.angular_rate.z(), imu.specific_force.x(), imu.specific_force.y(),
+                 imu.specific_force.z());
+    std::fprintf(joints_f.get(), "%lld", static_cast<long long>(smp.joints.time_ns));
+    for (int l = 0; l < model.num_legs; ++l) {
+      const LegJointSample& js = smp.joints.legs[static_cast<std::size_t>(l)];
+      for (int j = 0; j < model.legs[static_cast<std::size_t>(l)].num_joints; ++j)
+        std::fprintf(joints_f.get(), ",%.9g,%.9g,%.9g", js.position[j], js.velocity[j],
+                     js.torque[j]);
+    }
+    std::fprintf(joints_f.get(), "\n");
+    const GroundTruth& gt = smp.truth;
+    std::fprintf(gt_f.get(), "%lld,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
+                 static_cast<long long>(gt.time_ns), gt.position.x(), gt.position.y(),
+                 gt.position.z(), gt.orientation.w(), gt.orientation.x(), gt.orientation.y(),
+                 gt.orientation.z(), gt.velocity_base.x(), gt.velocity_base.y(),
+                 gt.velocity_base.z(), gt.angular_velocity_base.x(), gt.angular_velocity_base.y(),
+                 gt.angular_velocity_base.z());
+    for (int l = 0; l < model.num_legs; ++l)
+      std::fprintf(gt_f.get(), ",%d", gt.stance[static_cast<std::size_t>(l)] ? 1 : 0);
+    std::fprintf(gt_f.get(), "\n");
+    if (k % 10 == 0) {
+      std::fprintf(tum_f.get(), "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
+                   static_cast<double>(gt.time_ns) * 1e-9, gt.position.x(), gt.position.y(),
+                   gt.position.z(), gt.orientation.x(), gt.orientation.y(), gt.orientation.z(),
+                   gt.orientation.w());
+    }
+    ++sum.imu_samples;
+    if (o.camera && k % camera_every == 0) {
+      const auto r0 = Clock::now();
+      const Mat3 R_wb = gt.orientation.toRotationMatrix();
+      const Mat3 R_wc = R_wb * cam_spec.R_base_cam;
+      const Vec3 p_wc = gt.position + R_wb * cam_spec.t_base_cam;
+      const Vec3 w_cam = cam_spec.R_base_cam.transpose() * gt.angular_velocity_base;
+      camera.render(R_wc, p_wc, w_cam, t, frame);
+      frame.capture_time_ns = gt.time_ns;
+      frame.arrival_time_ns = gt.time_ns + std::llround(cam_spec.latency_s * 1e9);
+      char name[32];
+      std::snprintf(name, sizeof name, "%06ld.pgm", sum.camera_frames);
+      write_pgm8(dir + "/camera/grey/" + name, frame.width, frame.height, frame.grey);
+      write_pgm16_mm(dir + "/camera/depth/" + name, frame.width, frame.height, frame.depth,
+                     scratch);
+      std::fprintf(frames_f->get(), "%ld,%lld,%lld,%.4f,%.3f,grey/%s,depth/%s\n",
+                   sum.camera_frames, static_cast<long long>(frame.capture_time_ns),
+                   static_cast<long long>(frame.arrival_time_ns), frame.ambient, frame.blur_px,
+                   name, name);
+      ++sum.camera_frames;
+      sum.render_s += seconds_since(r0);
+    }
+    if (o.lidar && k % lidar_every == 0) {
+      const auto r0 = Clock::now();
+      lidar.scan(t, s.start_time_ns, pose_at, scan);
+      std::fprintf(scans_f->get(), "%ld,%lld,%lld,%.9f,%.9f,%zu\n", sum.lidar_scans,
+                   static_cast<long long>(scan.start_time_ns),
+                   static_cast<long long>(scan.beam_period_ns), scan.spindle_angle_start,
+                   scan.spindle_rate, scan.ranges.size());
+      write_f32_le(ranges_f->get(), scan.ranges);
+      ++sum.lidar_scans;
+      sum.lidar_s += seconds_since(r0);
+    }
+  }
+  imu_f.close();
+  joints_f.close();
+  gt_f.close();
+  tum_f.close();
+  if (frames_f) frames_f->close();
+  if (scans_f) scans_f->close();
+  if (ranges_f) ranges_f->close();
+  sum.wall_s = seconds_since(wall0);
+  return sum;
+}
+
+}  // namespace legato::sim

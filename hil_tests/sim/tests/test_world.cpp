@@ -1,0 +1,173 @@
+// The arenas of the paper (§VII) against closed-form geometry: floor plane, ramps, rock bed, walls,
+// textures and the lighting schedule.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "legato/sim/world.hpp"
+
+namespace legato::sim {
+namespace {
+
+/// The floor's vertical gap at a point (positive above the floor).
+double gap(const World& w, const Vec3& p) { return p.z() - w.floor_height(p.x(), p.y()); }
+
+/// Checks a floor hit: on the surface, consistent with the ray, and the first crossing (the ray
+/// stays above the floor before it).
+void expect_first_floor_hit(const World& w, const Vec3& o, const Vec3& d, const RayHit& hit) {
+  const Vec3 u = d.normalized();
+  EXPECT_LT((hit.point - (o + hit.distance * u)).norm(), 1e-9);
+  EXPECT_LT(std::abs(gap(w, hit.point)), 2e-4) << hit.point.transpose();
+  double lowest = 1e9;
+  for (double s = 0.0; s < hit.distance - 1e-3; s += 2e-3)
+    lowest = std::min(lowest, gap(w, o + s * u));
+  EXPECT_GT(lowest, -2e-4) << "the ray passed under the floor before its hit";
+}
+
+TEST(World, RayStraightDownOntoFlatFloorGivesExactDistance) {
+  const World lab(lab_arena());
+  RayHit hit;
+  ASSERT_TRUE(lab.raycast(Vec3(1.0, 0.5, 1.3), Vec3(0, 0, -1), 30.0, hit));
+  EXPECT_EQ(hit.distance, 1.3);
+  EXPECT_EQ(hit.point.z(), 0.0);
+  EXPECT_NEAR((hit.normal - Vec3::UnitZ()).norm(), 0.0, 1e-12);
+  EXPECT_EQ(hit.texture, Texture::kLabFloor);
+  // Not normalised: distance is still along the unit direction.
+  ASSERT_TRUE(lab.raycast(Vec3(1.0, 0.5, 1.3), Vec3(0, 0, -7), 30.0, hit));
+  EXPECT_EQ(hit.distance, 1.3);
+  // Too short a range: no hit.
+  EXPECT_FALSE(lab.raycast(Vec3(1.0, 0.5, 1.3), Vec3(0, 0, -1), 1.2, hit));
+
+  const World ind(industrial_arena());
+  ASSERT_TRUE(ind.raycast(Vec3(0.0, 0.0, 0.8), Vec3(0, 0, -1), 30.0, hit));
+  EXPECT_EQ(hit.distance, 0.8);
+  EXPECT_EQ(hit.texture, Texture::kConcrete);
+  // An oblique ray onto the level floor: the plane's distance in closed form.
+  const Vec3 d = Vec3(0.3, -0.2, -1.0).normalized();
+  ASSERT_TRUE(ind.raycast(Vec3(0.0, 0.0, 0.8), d, 30.0, hit));
+  EXPECT_NEAR(hit.distance, 0.8 / -d.z(), 1e-12);
+}
+
+TEST(World, RaysOntoTheRampHitTheFloorSurface) {
+  const World w(industrial_arena());
+  // Ramp up over x in [2.5, 4.5], platform, down over [5.5, 7.5] (industrial_arena()).
+  EXPECT_NEAR(w.floor_height(5.0, 0.0), 0.2, 1e-12);
+  EXPECT_NEAR(w.floor_height(3.5, 1.0), 0.1, 1e-12);
+  int on_ramp = 0;
+  for (int i = 0; i < 40; ++i) {
+    const Vec3 o(0.5 + 0.05 * i, -0.3 + 0.02 * i, 0.7 + 0.01 * i);
+    const double pitch = 0.08 + 0.02 * i, yaw = -0.1 + 0.005 * i;
+    const Vec3 d(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                 -std::sin(pitch));
+    RayHit hit;
+    ASSERT_TRUE(w.raycast(o, d, 30.0, hit)) << i;
+    expect_first_floor_hit(w, o, d, hit);
+    const double x = hit.point.x();
+    if ((x > 2.5 && x < 4.5) || (x > 5.5 && x < 7.5)) {
+      ++on_ramp;
+      EXPECT_EQ(hit.texture, Texture::kMetal);
+      // Normal of the ramp: (-slope, 0, 1), normalised.
+      const Vec3 n = Vec3(-w.base_floor_slope(x), 0.0, 1.0).normalized();
+      EXPECT_LT((hit.normal - n).norm(), 1e-6);
+    }
+  }
+  EXPECT_GE(on_ramp, 15);
+}
+
+TEST(World, RaysOntoTheRockBedHitTheFloorSurface) {
+  const World w(industrial_arena());
+  // The rock bed: x in [8.5, 11.5], y in [-1.5, 1.5], 6 cm.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int on_rock = 0;
+  double top = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const Vec3 o(8.0 + 0.5 * U(rng), 0.5 * U(rng), 0.9 + 0.2 * U(rng));
+    const Vec3 d(1.0, 0.3 * U(rng), -(0.3 + 0.5 * (U(rng) + 1.0)));  // lands in the bed
+    RayHit hit;
+    ASSERT_TRUE(w.raycast(o, d, 30.0, hit));
+    expect_first_floor_hit(w, o, d, hit);
+    if (hit.texture == Texture::kRock) {
+      ++on_rock;
+      top = std::max(top, hit.point.z());
+    }
+  }
+  EXPECT_GE(on_rock, 100);
+  EXPECT_GT(top, 0.02);  // the rays do meet stones, not a plane
+  EXPECT_LT(top, 0.06 + 1e-9);
+}
+
+TEST(World, RayAtAWallGivesItsDistanceAndNormal) {
+  const World lab(lab_arena());  // floor x in [-3, 7], y in [-3, 3], ceiling 3.5
+  RayHit hit;
+  ASSERT_TRUE(lab.raycast(Vec3(0, 0, 1), Vec3(0, 1, 0), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 3.0, 1e-12);
+  EXPECT_NEAR((hit.normal - Vec3(0, -1, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(hit.texture, Texture::kBrick);
+  ASSERT_TRUE(lab.raycast(Vec3(0, 0, 1), Vec3(-1, 0, 0), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 3.0, 1e-12);
+  EXPECT_NEAR((hit.normal - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(hit.texture, Texture::kPoster);
+  const Vec3 d(1.0, 0.0, 0.2);
+  ASSERT_TRUE(lab.raycast(Vec3(0, 0, 1), d, 30.0, hit));
+  EXPECT_NEAR(hit.distance, 7.0 * d.norm(), 1e-12);
+  EXPECT_NEAR(hit.point.x(), 7.0, 1e-12);
+  EXPECT_NEAR((hit.normal - Vec3(-1, 0, 0)).norm(), 0.0, 1e-12);
+  // The ceiling from below.
+  ASSERT_TRUE(lab.raycast(Vec3(0, 0, 1), Vec3(0, 0, 1), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 2.5, 1e-12);
+  EXPECT_EQ(hit.texture, Texture::kCeiling);
+  // The table top (-1..1, 2.2..3, up to 0.8) is nearer than the floor under it.
+  ASSERT_TRUE(lab.raycast(Vec3(0, 2.5, 1.5), Vec3(0, 0, -1), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 0.7, 1e-12);
+  EXPECT_NEAR((hit.normal - Vec3(0, 0, 1)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(hit.texture, Texture::kMetal);
+}
+
+TEST(World, AlbedoIsInUnitRangeAndTextured) {
+  for (const WorldSpec& spec : {lab_arena(), industrial_arena()}) {
+    const World w(spec);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> N;
+    double lo = 1.0, hi = 0.0;
+    int hits = 0;
+    for (int i = 0; i < 4000; ++i) {
+      RayHit hit;
+      const Vec3 o(1.0 + 0.5 * N(rng), 0.3 * N(rng), 0.8);
+      if (!w.raycast(o, Vec3(N(rng), N(rng), N(rng)), 40.0, hit)) continue;
+      ++hits;
+      const double a = w.albedo(hit);
+      EXPECT_GE(a, 0.0);
+      EXPECT_LE(a, 1.0);
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    }
+    EXPECT_GT(hits, 3900) << spec.name;  // closed arenas: (nearly) every ray hits
+    EXPECT_GT(hi - lo, 0.4) << spec.name;
+  }
+}
+
+TEST(World, IndustrialLightingGoesFromBrightToDark) {
+  const World w(industrial_arena());
+  EXPECT_DOUBLE_EQ(w.ambient_light(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(w.ambient_light(60.0), 1.0);
+  EXPECT_NEAR(w.ambient_light(200.0), 0.35, 1e-12);
+  EXPECT_LE(w.ambient_light(400.0), 0.1);
+  EXPECT_LE(w.ambient_light(800.0), 0.1);
+  // Smooth transitions, always in [0, 1].
+  double prev = w.ambient_light(0.0);
+  for (double t = 0.0; t < 900.0; t += 0.01) {
+    const double a = w.ambient_light(t);
+    EXPECT_GE(a, 0.0);
+    EXPECT_LE(a, 1.0);
+    EXPECT_LT(std::abs(a - prev), 0.01);
+    prev = a;
+  }
+  const World lab(lab_arena());
+  EXPECT_DOUBLE_EQ(lab.ambient_light(400.0), 1.0);
+}
+
+}  // namespace
+}  // namespace legato::sim

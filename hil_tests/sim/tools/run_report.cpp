@@ -1,0 +1,206 @@
+#include "run_report.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace legato::tools {
+namespace {
+
+// Paper Table II (Experiment 1, HyQ): DDT XYZ, XY, X, Y, Z in cm/m and median yaw drift deg/s.
+struct PaperRow {
+  const char* config;
+  const char* imu;
+  double xyz, xy, x, y, z, yaw;
+};
+constexpr PaperRow kTableII[] = {
+    {"imu-lo", "fog", 3.27, 0.71, 0.42, 0.41, 3.08, 0.019},
+    {"imu-lo-vo", "fog", 1.67, 0.80, 0.48, 0.43, 1.30, 0.021},
+    {"imu-lo-aicp", "fog", 0.89, 0.66, 0.35, 0.41, 0.42, 0.014},
+    {"imu-lo-vo-aicp", "fog", 0.72, 0.56, 0.32, 0.30, 0.31, 0.014},
+    {"imu-lo", "mems", 3.63, 0.97, 0.70, 0.53, 3.47, 0.119},
+    {"imu-lo-vo-aicp", "mems", 0.78, 0.58, 0.35, 0.31, 0.36, 0.016},
+};
+
+const char* pretty_config(const std::string& c) {
+  if (c == "imu-lo") return "IMU-LO";
+  if (c == "imu-lo-vo") return "IMU-LO-VO";
+  if (c == "imu-lo-aicp") return "IMU-LO-AICP";
+  if (c == "imu-lo-vo-aicp") return "IMU-LO-VO-AICP";
+  return c.c_str();
+}
+
+const char* pending_reason(const std::string& c) {
+  if (c == "imu-lo-vo") return "VO producer not built yet (issue 7)";
+  if (c == "imu-lo-aicp") return "AICP producer not built yet (issue 8)";
+  return "VO and AICP producers not built yet (issues 7, 8)";
+}
+
+const RunResult* find_run(const std::vector<RunResult>& runs, const std::string& config,
+                          const std::string& imu) {
+  for (const auto& r : runs)
+    if (r.config == config && r.imu == imu) return &r;
+  return nullptr;
+}
+
+bool is_experiment1(const ReportContext& ctx) { return ctx.scenario->name == "exp1"; }
+
+}  // namespace
+
+void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<RunResult>& runs) {
+  const sim::Scenario& sc = *ctx.scenario;
+  std::fprintf(out, "## %s, %.0f s simulated, seed %llu, leg errors: %s\n\n", sc.name.c_str(),
+               ctx.duration_s, static_cast<unsigned long long>(ctx.seed), ctx.leg_errors.c_str());
+  std::fprintf(out, "%s\n\n", sc.description.c_str());
+  std::fprintf(out,
+               "Online estimate (the state published at each tick) against ground truth. DDT: "
+               "paper eq. 10, 10 s windows, median (cm/m); yaw: median absolute yaw drift "
+               "(deg/s).\n");
+  const bool exp1 = is_experiment1(ctx);
+  if (exp1) {
+    std::fprintf(out, "Each cell: ours (paper Table II, real HyQ).\n\n");
+  } else {
+    std::fprintf(out, "Table II is Experiment 1; for this run only our figures are given.\n\n");
+  }
+  std::fprintf(out, "| IMU | sensors | DDT XYZ | XY | X | Y | Z | yaw deg/s |\n");
+  std::fprintf(out, "|---|---|---:|---:|---:|---:|---:|---:|\n");
+  for (const char* imu : {"fog", "mems"}) {
+    bool any_run = false;
+    for (const auto& r : runs) any_run = any_run || r.imu == imu;
+    if (!any_run) continue;
+    const char* imu_name = std::string(imu) == "fog" ? "KVH 1775 FOG" : "Microstrain GX4-25";
+    for (const PaperRow& row : kTableII) {
+      if (std::string(row.imu) != imu) continue;
+      const RunResult* r = find_run(runs, row.config, imu);
+      std::fprintf(out, "| %s | %s |", imu_name, pretty_config(row.config));
+      const double paper[6] = {row.xyz, row.xy, row.x, row.y, row.z, row.yaw};
+      if (r == nullptr) {
+        for (int i = 0; i < 6; ++i) {
+          if (exp1)
+            std::fprintf(out, " — (%.3g) |", paper[i]);
+          else
+            std::fprintf(out, " — |");
+        }
+        std::fprintf(out, " %s\n", pending_reason(row.config));
+        continue;
+      }
+      const double ours[6] = {r->ddt.xyz, r->ddt.xy, r->ddt.x, r->ddt.y, r->ddt.z,
+                              r->ddt.yaw_drift_deg_per_s};
+      for (int i = 0; i < 6; ++i) {
+        if (i == 5)
+          std::fprintf(out, " %.4f", ours[i]);
+        else
+          std::fprintf(out, " %.2f", ours[i]);
+        if (exp1 && i == 5) std::fprintf(out, " (%.3f)", paper[i]);
+        if (exp1 && i < 5) std::fprintf(out, " (%.2f)", paper[i]);
+        std::fprintf(out, " |");
+      }
+      std::fprintf(out, "\n");
+    }
+  }
+  std::fprintf(out, "\n| IMU | sensors | distance m | ATE m | RPE 1 s cm | RPE 1 s deg |"
+                    " eq. 11 median m / deg | eq. 11 final m / deg | vel RMS cm/s |"
+                    " real-time factor |\n");
+  std::fprintf(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const auto& r : runs) {
+    std::fprintf(out,
+                 "| %s | %s | %.1f | %.3f | %.2f | %.3f | %.3f / %.2f | %.3f / %.2f | %.2f |"
+                 " %.0fx |\n",
+                 r.imu.c_str(), pretty_config(r.config), r.distance_m, r.ate.rmse_m,
+                 100.0 * r.rpe.translation_rmse_m, r.rpe.rotation_rmse_deg,
+                 r.eq11.translation_median_m, r.eq11.rotation_median_deg,
+                 r.eq11.translation_final_m, r.eq11.rotation_final_deg, 100.0 * r.velocity_rms,
+                 r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
+  }
+  std::fprintf(out,
+               "\neq. 11: dT = T_e T_c^-1 at every full laser sweep (%.1f s at %.0f RPM), T_c from "
+               "the ground truth. Real-time factor: simulated / wall-clock seconds of simulation "
+               "+ estimation.\n",
+               30.0 / sc.lidar_rpm, sc.lidar_rpm);
+  for (const auto& r : runs) {
+    const auto& c = r.counters;
+    std::fprintf(out,
+                 "counters %s: leg-odometry updates %llu, gated %llu, forced %llu, feet dropped "
+                 "as slipping %llu, impacts %llu\n",
+                 r.imu.c_str(), static_cast<unsigned long long>(c.lo_updates),
+                 static_cast<unsigned long long>(c.lo_gated),
+                 static_cast<unsigned long long>(c.lo_forced),
+                 static_cast<unsigned long long>(c.feet_slip_rejected),
+                 static_cast<unsigned long long>(c.impacts));
+  }
+}
+
+void write_json(const std::string& path, const ReportContext& ctx,
+                const std::vector<RunResult>& runs) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out.precision(9);
+  out << "{\"scenario\":\"" << ctx.scenario->name << "\",\"duration_s\":" << ctx.duration_s
+      << ",\"seed\":" << ctx.seed << ",\"leg_errors\":\"" << ctx.leg_errors << "\",\"runs\":[";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i];
+    const auto& c = r.counters;
+    out << (i ? "," : "") << "{\"config\":\"" << r.config << "\",\"imu\":\"" << r.imu << "\""
+        << ",\"ddt_cm_per_m\":{\"xyz\":" << r.ddt.xyz << ",\"xy\":" << r.ddt.xy
+        << ",\"x\":" << r.ddt.x << ",\"y\":" << r.ddt.y << ",\"z\":" << r.ddt.z << "}"
+        << ",\"yaw_drift_deg_per_s\":" << r.ddt.yaw_drift_deg_per_s
+        << ",\"ddt_windows\":" << r.ddt.windows << ",\"distance_m\":" << r.distance_m
+        << ",\"duration_s\":" << r.duration_s << ",\"ate_m\":" << r.ate.rmse_m
+        << ",\"ate_max_m\":" << r.ate.max_m << ",\"rpe_1s\":{\"translation_m\":"
+        << r.rpe.translation_rmse_m << ",\"rotation_deg\":" << r.rpe.rotation_rmse_deg << "}"
+        << ",\"eq11\":{\"count\":" << r.eq11.count
+        << ",\"translation_median_m\":" << r.eq11.translation_median_m
+        << ",\"translation_max_m\":" << r.eq11.translation_max_m
+        << ",\"translation_final_m\":" << r.eq11.translation_final_m
+        << ",\"rotation_median_deg\":" << r.eq11.rotation_median_deg
+        << ",\"rotation_max_deg\":" << r.eq11.rotation_max_deg
+        << ",\"rotation_final_deg\":" << r.eq11.rotation_final_deg << "}"
+        << ",\"correction_magnitude\":null"
+        << ",\"velocity_rms_m_per_s\":" << r.velocity_rms << ",\"wall_s\":" << r.wall_s
+        << ",\"realtime_factor\":" << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0)
+        << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated
+        << ",\"lo_forced\":" << c.lo_forced << ",\"feet_slip_rejected\":" << c.feet_slip_rejected
+        << ",\"impacts\":" << c.impacts << "}}";
+  }
+  out << "]}\n";
+}
+
+void write_run_files(const std::string& dir, const ReportContext& ctx, const RunResult& r) {
+  const std::string d = dir + "/" + r.imu;
+  std::filesystem::create_directories(d);
+  eval::write_tum(r.estimate, d + "/estimate.tum");
+  eval::write_tum(r.truth, d + "/ground_truth.tum");
+  {
+    std::ofstream f(d + "/ddt_windows.csv");
+    f << "end_time_s,ddt_xyz_cm_per_m\n";
+    for (std::size_t i = 0; i < r.ddt.window_xyz.size(); ++i)
+      f << r.ddt.window_end_s[i] << "," << r.ddt.window_xyz[i] << "\n";
+  }
+  if (!is_experiment1(ctx) && r.eq11.count > 0) {
+    std::ofstream f(d + "/eq11.csv");
+    f << "time_s,translation_m,rotation_deg\n";
+    for (std::size_t i = 0; i < r.eq11.times_s.size(); ++i)
+      f << r.eq11.times_s[i] << "," << r.eq11.translation_m[i] << "," << r.eq11.rotation_deg[i]
+        << "\n";
+  }
+}
+
+void write_report_md(const std::string& dir, const ReportContext& ctx,
+                     const std::vector<RunResult>& runs) {
+  const std::string path = dir + "/report.md";
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("cannot write " + path);
+  std::fprintf(f, "# legato-sim report\n\n");
+  print_tables(f, ctx, runs);
+  std::fprintf(f, "\n## Plots\n\n");
+  std::fprintf(f, "![top view](top_view.png)\n\n![error over time](error_over_time.png)\n\n");
+  std::fprintf(f, "![DDT histogram](ddt_histogram.png)\n");
+  if (!is_experiment1(ctx)) std::fprintf(f, "\n![eq. 11 errors](eq11.png)\n");
+  std::fprintf(f,
+               "\nFiles: results.json; per IMU `<imu>/estimate.tum`, `<imu>/ground_truth.tum` "
+               "(TUM format: evo reads them), `<imu>/ddt_windows.csv`%s.\n",
+               is_experiment1(ctx) ? "" : ", `<imu>/eq11.csv`");
+  std::fclose(f);
+}
+
+}  // namespace legato::tools
