@@ -101,17 +101,17 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
     feature_x_min_ = std::min(feature_x_min_, r.x_start);
     feature_x_max_ = std::max(feature_x_max_, r.x_start + r.length);
   }
-  double rock_top = 0.0;
+  double rock_top = 0.0, rock_slope = 0.0;
   for (const RockBed& b : spec_.rock_beds) {
     rock_top = std::max(rock_top, b.height);
     // Value noise with quintic interpolation: |grad| <= 1.875 * 2 * height / cell (bilinear of
     // two slopes), plus the edge fade.
-    slope = std::max(slope, 3.75 * b.height / b.cell + 1.875 * b.height / b.edge);
+    rock_slope = std::max(rock_slope, 3.75 * b.height / b.cell + 1.875 * b.height / b.edge);
     feature_x_min_ = std::min(feature_x_min_, b.x_min);
     feature_x_max_ = std::max(feature_x_max_, b.x_max);
   }
   feature_top_ = top + rock_top;
-  max_slope_ = slope;
+  max_slope_ = slope + rock_slope;  // a rock bed on a ramp: the slopes add
 }
 
 double World::base_floor_height(double x) const {
@@ -212,7 +212,7 @@ bool World::raycast_floor(const Vec3& o, const Vec3& d, double max_range, double
         s = std::max(s, (top - o.z()) / d.z());
       }
     }
-    for (int it = 0; it < 400 && s < s_out; ++it) {
+    for (int it = 0; it < 4000 && s < s_out; ++it) {
       const double g = gap(s);
       if (g <= 1e-4) {
         // Bisect between the last safe point and here.

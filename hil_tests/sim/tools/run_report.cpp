@@ -76,8 +76,10 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
       const double paper[6] = {row.xyz, row.xy, row.x, row.y, row.z, row.yaw};
       if (r == nullptr) {
         for (int i = 0; i < 6; ++i) {
-          if (exp1)
-            std::fprintf(out, " — (%.3g) |", paper[i]);
+          if (exp1 && i == 5)
+            std::fprintf(out, " — (%.3f) |", paper[i]);
+          else if (exp1)
+            std::fprintf(out, " — (%.2f) |", paper[i]);
           else
             std::fprintf(out, " — |");
         }

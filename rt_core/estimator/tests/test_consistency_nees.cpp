@@ -34,6 +34,10 @@ TEST(Consistency, AverageNeesInsideChiSquaredBounds) {
     sim::SimulatorSpec s = test::hyq_walk(0.0, 0.4);
     s.motion.ramp_duration_s = 1.0;
     s.imu = sim::mems_profile();
+    // Only what the filter models: white noise, turn-on bias, bias random walk (no scale factor
+    // or quantisation, which it does not claim to cover).
+    s.imu.gyro_scale_sigma = s.imu.accel_scale_sigma = 0.0;
+    s.imu.gyro_quantum = s.imu.accel_quantum = 0.0;
     s.joints = {0.0, 5e-3, 0.5};
     s.seed = 1000 + static_cast<std::uint64_t>(run);
     sim::RobotSimulator simulator(test::hyq().robot, test::hyq().nominal_q, s);
