@@ -102,7 +102,8 @@ void BaseMotion::extend_knots(double t) const {
   while (knots_.size() < need + 1) {
     const double a = static_cast<double>(knots_.size() - 1) * kKnot;
     Vec3 sum = Vec3::Zero();
-    for (int i = 0; i < 4; ++i) sum += kGlW[i] * horizontal_velocity(a + 0.5 * kKnot * (1 + kGlX[i]));
+    for (int i = 0; i < 4; ++i)
+      sum += kGlW[i] * horizontal_velocity(a + 0.5 * kKnot * (1 + kGlX[i]));
     knots_.push_back(knots_.back() + 0.5 * kKnot * sum);
   }
 }

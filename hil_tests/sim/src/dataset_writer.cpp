@@ -22,7 +22,8 @@ using Clock = std::chrono::steady_clock;
 /// An fopen'ed file that closes itself and reports write errors.
 class File {
  public:
-  File(const std::string& path, const char* mode) : path_(path), f_(std::fopen(path.c_str(), mode)) {
+  File(const std::string& path, const char* mode)
+      : path_(path), f_(std::fopen(path.c_str(), mode)) {
     if (f_ == nullptr) throw std::runtime_error("record_dataset: cannot write " + path);
   }
   File(const File&) = delete;
@@ -70,9 +71,9 @@ void write_f32_le(std::FILE* f, const std::vector<float>& v) {
     std::uint32_t bits = 0;
     static_assert(sizeof(bits) == sizeof(x));
     std::memcpy(&bits, &x, sizeof(bits));
-    const std::uint8_t b[4] = {static_cast<std::uint8_t>(bits), static_cast<std::uint8_t>(bits >> 8),
-                               static_cast<std::uint8_t>(bits >> 16),
-                               static_cast<std::uint8_t>(bits >> 24)};
+    const std::uint8_t b[4] = {
+        static_cast<std::uint8_t>(bits), static_cast<std::uint8_t>(bits >> 8),
+        static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 24)};
     std::fwrite(b, 1, 4, f);
   }
 }
@@ -133,7 +134,8 @@ DatasetSummary record_dataset(const RobotModel& model,
                  static_cast<long long>(s.start_time_ns), s.rate_hz, s.rate_hz);
     std::fprintf(f, "legs: [");
     for (int l = 0; l < model.num_legs; ++l)
-      std::fprintf(f, "%s%s", l ? ", " : "", std::string(model.legs[static_cast<std::size_t>(l)].name_view()).c_str());
+      std::fprintf(f, "%s%s", l ? ", " : "",
+                   std::string(model.legs[static_cast<std::size_t>(l)].name_view()).c_str());
     std::fprintf(f, "]\n");
     if (o.camera) {
       const Mat3& R = cam_spec.R_base_cam;
@@ -190,8 +192,9 @@ DatasetSummary record_dataset(const RobotModel& model,
     std::filesystem::create_directories(dir + "/lidar");
     scans_f = std::make_unique<File>(dir + "/lidar/scans.csv", "w");
     ranges_f = std::make_unique<File>(dir + "/lidar/ranges.f32", "wb");
-    std::fprintf(scans_f->get(),
-                 "index,start_ns,beam_period_ns,spindle_angle_start_rad,spindle_rate_rad_s,beams\n");
+    std::fprintf(
+        scans_f->get(),
+        "index,start_ns,beam_period_ns,spindle_angle_start_rad,spindle_rate_rad_s,beams\n");
   }
   const BaseMotion& motion = sim.motion();
   const BasePoseAt pose_at = [&motion](double t, Mat3& R, Vec3& p) {
@@ -221,12 +224,12 @@ DatasetSummary record_dataset(const RobotModel& model,
     }
     std::fprintf(joints_f.get(), "\n");
     const GroundTruth& gt = smp.truth;
-    std::fprintf(gt_f.get(), "%lld,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
-                 static_cast<long long>(gt.time_ns), gt.position.x(), gt.position.y(),
-                 gt.position.z(), gt.orientation.w(), gt.orientation.x(), gt.orientation.y(),
-                 gt.orientation.z(), gt.velocity_base.x(), gt.velocity_base.y(),
-                 gt.velocity_base.z(), gt.angular_velocity_base.x(), gt.angular_velocity_base.y(),
-                 gt.angular_velocity_base.z());
+    std::fprintf(
+        gt_f.get(), "%lld,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
+        static_cast<long long>(gt.time_ns), gt.position.x(), gt.position.y(), gt.position.z(),
+        gt.orientation.w(), gt.orientation.x(), gt.orientation.y(), gt.orientation.z(),
+        gt.velocity_base.x(), gt.velocity_base.y(), gt.velocity_base.z(),
+        gt.angular_velocity_base.x(), gt.angular_velocity_base.y(), gt.angular_velocity_base.z());
     for (int l = 0; l < model.num_legs; ++l)
       std::fprintf(gt_f.get(), ",%d", gt.stance[static_cast<std::size_t>(l)] ? 1 : 0);
     std::fprintf(gt_f.get(), "\n");
@@ -251,8 +254,8 @@ DatasetSummary record_dataset(const RobotModel& model,
       write_pgm8(dir + "/camera/grey/" + name, frame.width, frame.height, frame.grey);
       write_pgm16_mm(dir + "/camera/depth/" + name, frame.width, frame.height, frame.depth,
                      scratch);
-      std::fprintf(frames_f->get(), "%ld,%lld,%lld,%.4f,%.3f,grey/%s,depth/%s\n",
-                   sum.camera_frames, static_cast<long long>(frame.capture_time_ns),
+      std::fprintf(frames_f->get(), "%ld,%lld,%lld,%.4f,%.3f,grey/%s,depth/%s\n", sum.camera_frames,
+                   static_cast<long long>(frame.capture_time_ns),
                    static_cast<long long>(frame.arrival_time_ns), frame.ambient, frame.blur_px,
                    name, name);
       ++sum.camera_frames;

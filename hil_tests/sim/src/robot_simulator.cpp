@@ -72,7 +72,8 @@ void RobotSimulator::impact_vibration(double t, Vec3& accel, Vec3& gyro) const {
   for (int l = 0; l < model_.num_legs; ++l) {
     const double s = t - touchdown_time_[static_cast<std::size_t>(l)];
     if (s < 0.0 || s > 8.0 * v.decay_s) continue;
-    const double e = std::exp(-s / v.decay_s) * (std::cos(w * s) - std::sin(w * s) / (w * v.decay_s));
+    const double e =
+        std::exp(-s / v.decay_s) * (std::cos(w * s) - std::sin(w * s) / (w * v.decay_s));
     // Front legs pitch the trunk one way, hind legs the other; left and right roll it.
     const double fore = l % 4 < 2 ? 1.0 : -1.0, left = l % 2 == 0 ? 1.0 : -1.0;
     accel += v.accel_amplitude * e * Vec3(0.2 * fore, 0.1 * left, 1.0);

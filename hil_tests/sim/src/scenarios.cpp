@@ -92,8 +92,7 @@ std::vector<std::string> scenario_names() {
   return {"exp1", "log1", "log2", "log3", "log4", "log5", "stand-walk"};
 }
 
-bool make_scenario(const std::string& name, double standing_height, double speed,
-                   Scenario& out) {
+bool make_scenario(const std::string& name, double standing_height, double speed, Scenario& out) {
   const double trot_speed = speed > 0.0 ? speed : 0.4;
   if (name == "exp1") {
     Scenario s;
@@ -113,8 +112,9 @@ bool make_scenario(const std::string& name, double standing_height, double speed
       walk(s.motion.segments, target, v, 2.0);
       walk(s.motion.segments, target, -v, 2.0);
     }
-    s.description = "exp1: lab, trot forward to a target line and back (+10 cm every 5 cycles), "
-                    "29 min, ~400 m";
+    s.description =
+        "exp1: lab, trot forward to a target line and back (+10 cm every 5 cycles), "
+        "29 min, ~400 m";
     out = s;
     return true;
   }

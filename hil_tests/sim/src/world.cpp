@@ -8,9 +8,7 @@
 namespace legato::sim {
 namespace {
 
-double quintic(double s) {
-  return s <= 0 ? 0 : s >= 1 ? 1 : s * s * s * (10 - 15 * s + 6 * s * s);
-}
+double quintic(double s) { return s <= 0 ? 0 : s >= 1 ? 1 : s * s * s * (10 - 15 * s + 6 * s * s); }
 double quintic_rate(double s) { return s <= 0 || s >= 1 ? 0 : 30 * s * s * (1 - s) * (1 - s); }
 
 std::uint64_t mix(std::uint64_t x) {  // splitmix64 finaliser
@@ -75,7 +73,8 @@ WorldSpec industrial_arena(double length) {
   w.ramps.push_back({x0, 2.0, 0.2});
   w.ramps.push_back({x0 + 3.0, 2.0, -0.2});
   if (x0 + 7.0 < w.x_max - 2.5)
-    w.rock_beds.push_back({x0 + 6.0, std::min(x0 + 9.0, w.x_max - 2.5), -1.5, 1.5, 0.06, 0.15, 0.2});
+    w.rock_beds.push_back(
+        {x0 + 6.0, std::min(x0 + 9.0, w.x_max - 2.5), -1.5, 1.5, 0.06, 0.15, 0.2});
   add_shell(w, Texture::kPlainWall, Texture::kBrick);
   // Side walls of varied texture: posters and equipment along one side, plain along the other.
   for (double x = w.x_min + 1.0; x < w.x_max - 1.0; x += 4.0) {
@@ -122,7 +121,8 @@ double World::base_floor_height(double x) const {
 
 double World::base_floor_slope(double x) const {
   double d = 0.0;
-  for (const Ramp& r : spec_.ramps) d += r.rise / r.length * quintic_rate((x - r.x_start) / r.length);
+  for (const Ramp& r : spec_.ramps)
+    d += r.rise / r.length * quintic_rate((x - r.x_start) / r.length);
   return d;
 }
 
@@ -140,8 +140,8 @@ double World::rock_height(double x, double y) const {
   double h = 0.0;
   for (const RockBed& b : spec_.rock_beds) {
     if (x <= b.x_min || x >= b.x_max || y <= b.y_min || y >= b.y_max) continue;
-    const double fade = quintic(std::min({x - b.x_min, b.x_max - x, y - b.y_min, b.y_max - y}) /
-                                b.edge);
+    const double fade =
+        quintic(std::min({x - b.x_min, b.x_max - x, y - b.y_min, b.y_max - y}) / b.edge);
     h += b.height * fade * value_noise(x / b.cell, y / b.cell, 0x726f636bULL);
   }
   return h;

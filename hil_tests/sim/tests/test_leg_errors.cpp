@@ -53,8 +53,8 @@ TEST(RobotErrors, Experiment1DriftIsZDominatedAndOfThePapersSize) {
   } imus[] = {{"fog", fog_profile(), 3.27}, {"mems", mems_profile(), 3.63}};
   for (const auto& i : imus) {
     const eval::DdtResult with = run(LegErrors{}, i.imu, 300.0);
-    std::printf("%s exp1 300 s: DDT XYZ %.3f (X %.3f Y %.3f Z %.3f) cm/m, yaw %.4f deg/s\n",
-                i.name, with.xyz, with.x, with.y, with.z, with.yaw_drift_deg_per_s);
+    std::printf("%s exp1 300 s: DDT XYZ %.3f (X %.3f Y %.3f Z %.3f) cm/m, yaw %.4f deg/s\n", i.name,
+                with.xyz, with.x, with.y, with.z, with.yaw_drift_deg_per_s);
     EXPECT_GT(with.z, 3.0 * with.x) << i.name;
     EXPECT_GT(with.z, 3.0 * with.y) << i.name;
     EXPECT_GT(with.xyz, 0.75 * i.paper_xyz) << i.name;  // not easier than the real robot

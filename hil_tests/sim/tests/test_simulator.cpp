@@ -97,9 +97,10 @@ TEST(SimulatedImu, NoisyIntegratesToTheTruthWithinItsNoise) {
   const double att_sigma = imu.gyro_noise_density * std::sqrt(T);  // per axis
   const double vel_sigma =
       imu.accel_noise_density * std::sqrt(T) + 9.81 * att_sigma * T / std::sqrt(3.0);
-  std::printf("MEMS noise, 10 s: attitude %.2e rad (1-sigma/axis %.2e), velocity %.2e m/s "
-              "(%.2e)\n",
-              e.attitude, att_sigma, e.velocity, vel_sigma);
+  std::printf(
+      "MEMS noise, 10 s: attitude %.2e rad (1-sigma/axis %.2e), velocity %.2e m/s "
+      "(%.2e)\n",
+      e.attitude, att_sigma, e.velocity, vel_sigma);
   EXPECT_LT(e.attitude, 4.0 * std::sqrt(3.0) * att_sigma);
   EXPECT_GT(e.attitude, 0.05 * att_sigma);  // the noise is really there
   EXPECT_LT(e.velocity, 4.0 * std::sqrt(3.0) * vel_sigma);
@@ -141,8 +142,8 @@ TEST(SimulatedLegs, KinematicsAgreeWithTheEstimatorsWhenErrorsAreOff) {
         worst = std::max(worst, (foot_w - anchor[lu]).norm());
         // Stance: J qd = -(v + w x x_f) in the base frame.
         const Vec3 v = smp.truth.velocity_base, w = smp.truth.angular_velocity_base;
-        worst_velocity = std::max(
-            worst_velocity, (k.foot_jacobian * qd + v + w.cross(k.foot_position)).norm());
+        worst_velocity =
+            std::max(worst_velocity, (k.foot_jacobian * qd + v + w.cross(k.foot_position)).norm());
       }
       was[lu] = stance;
     }

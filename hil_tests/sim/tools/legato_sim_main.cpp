@@ -94,7 +94,8 @@ int usage(const std::string& why) {
       "       legato-sim record --scenario S --out DIR [--duration S] [--imu mems|fog]\n"
       "                      [--seed N] [--camera-size WxH] [--camera-rate HZ] [--no-camera]\n"
       "                      [--no-lidar]\n"
-      "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, dynamics\n",
+      "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, "
+      "dynamics\n",
       why.c_str());
   return 1;
 }
@@ -156,8 +157,8 @@ std::string parse(int argc, char** argv, Options& o) {
     } else if (a == "--camera-size") {
       int w = 0, h = 0;
       char tail = 0;
-      if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 ||
-          w > 4096 || h > 4096)
+      if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 4096 ||
+          h > 4096)
         return "--camera-size must be WxH with 16 <= W, H <= 4096";
       o.camera_width = w;
       o.camera_height = h;
@@ -227,13 +228,13 @@ int main(int argc, char** argv) {
       d.camera_width = o.camera_width;
       d.camera_height = o.camera_height;
       d.camera_rate_hz = o.camera_rate;
-      const sim::DatasetSummary s = sim::record_dataset(cfg.robot, cfg.nominal_q, scenario, d, o.out);
+      const sim::DatasetSummary s =
+          sim::record_dataset(cfg.robot, cfg.nominal_q, scenario, d, o.out);
       std::printf(
           "legato-sim: recorded %s (%.0f s) to %s: %ld IMU/joint samples, %ld camera frames "
           "(%.2f s each), %ld LIDAR scans (%.2f ms each); %.1f s wall\n",
           scenario.name.c_str(), duration, o.out.c_str(), s.imu_samples, s.camera_frames,
-          s.camera_frames ? s.render_s / static_cast<double>(s.camera_frames) : 0.0,
-          s.lidar_scans,
+          s.camera_frames ? s.render_s / static_cast<double>(s.camera_frames) : 0.0, s.lidar_scans,
           s.lidar_scans ? 1e3 * s.lidar_s / static_cast<double>(s.lidar_scans) : 0.0, s.wall_s);
       return 0;
     }
@@ -254,8 +255,8 @@ int main(int argc, char** argv) {
       for (const auto& r : runs) tools::write_run_files(o.out, ctx, r);
       tools::write_json(o.out + "/results.json", ctx, runs);
       tools::write_report_md(o.out, ctx, runs);
-      std::printf("\nwrote %s/results.json, %s/report.md and per-IMU trajectories\n",
-                  o.out.c_str(), o.out.c_str());
+      std::printf("\nwrote %s/results.json, %s/report.md and per-IMU trajectories\n", o.out.c_str(),
+                  o.out.c_str());
     }
     if (!o.json.empty()) {
       tools::write_json(o.json, ctx, runs);

@@ -86,8 +86,8 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
         std::fprintf(out, " %s\n", pending_reason(row.config));
         continue;
       }
-      const double ours[6] = {r->ddt.xyz, r->ddt.xy, r->ddt.x, r->ddt.y, r->ddt.z,
-                              r->ddt.yaw_drift_deg_per_s};
+      const double ours[6] = {r->ddt.xyz, r->ddt.xy, r->ddt.x,
+                              r->ddt.y,   r->ddt.z,  r->ddt.yaw_drift_deg_per_s};
       for (int i = 0; i < 6; ++i) {
         if (i == 5)
           std::fprintf(out, " %.4f", ours[i]);
@@ -100,9 +100,10 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
       std::fprintf(out, "\n");
     }
   }
-  std::fprintf(out, "\n| IMU | sensors | distance m | ATE m | RPE 1 s cm | RPE 1 s deg |"
-                    " eq. 11 median m / deg | eq. 11 final m / deg | vel RMS cm/s |"
-                    " real-time factor |\n");
+  std::fprintf(out,
+               "\n| IMU | sensors | distance m | ATE m | RPE 1 s cm | RPE 1 s deg |"
+               " eq. 11 median m / deg | eq. 11 final m / deg | vel RMS cm/s |"
+               " real-time factor |\n");
   std::fprintf(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& r : runs) {
     std::fprintf(out,
@@ -148,8 +149,9 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"yaw_drift_deg_per_s\":" << r.ddt.yaw_drift_deg_per_s
         << ",\"ddt_windows\":" << r.ddt.windows << ",\"distance_m\":" << r.distance_m
         << ",\"duration_s\":" << r.duration_s << ",\"ate_m\":" << r.ate.rmse_m
-        << ",\"ate_max_m\":" << r.ate.max_m << ",\"rpe_1s\":{\"translation_m\":"
-        << r.rpe.translation_rmse_m << ",\"rotation_deg\":" << r.rpe.rotation_rmse_deg << "}"
+        << ",\"ate_max_m\":" << r.ate.max_m
+        << ",\"rpe_1s\":{\"translation_m\":" << r.rpe.translation_rmse_m
+        << ",\"rotation_deg\":" << r.rpe.rotation_rmse_deg << "}"
         << ",\"eq11\":{\"count\":" << r.eq11.count
         << ",\"translation_median_m\":" << r.eq11.translation_median_m
         << ",\"translation_max_m\":" << r.eq11.translation_max_m

@@ -65,8 +65,7 @@ RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& sce
   r.eq11 = eval::pose_errors_eq11(r.estimate, r.truth, 30.0 / scenario.lidar_rpm);
   r.velocity_rms = running > 0 ? std::sqrt(sum_v2 / static_cast<double>(running)) : 0.0;
   r.counters = est.counters();
-  r.wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }
 

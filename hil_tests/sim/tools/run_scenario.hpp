@@ -25,14 +25,14 @@ struct RunOptions {
 struct RunResult {
   std::string config = "imu-lo";
   std::string imu;
-  double duration_s = 0.0;   // simulated
-  double distance_m = 0.0;   // path integral of the true base
-  double wall_s = 0.0;       // simulation + estimation
+  double duration_s = 0.0;  // simulated
+  double distance_m = 0.0;  // path integral of the true base
+  double wall_s = 0.0;      // simulation + estimation
   eval::DdtResult ddt;
   eval::AbsoluteTrajectoryError ate;
-  eval::RelativePoseError rpe;       // over 1 s
-  eval::PoseErrorSummary eq11;       // one per full laser sweep (Experiment 2)
-  double velocity_rms = 0.0;         // m/s, base frame
+  eval::RelativePoseError rpe;  // over 1 s
+  eval::PoseErrorSummary eq11;  // one per full laser sweep (Experiment 2)
+  double velocity_rms = 0.0;    // m/s, base frame
   EstimatorCounters counters;
   std::vector<eval::PosePoint> estimate, truth;  // 100 Hz
 };

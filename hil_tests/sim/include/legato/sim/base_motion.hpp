@@ -30,9 +30,9 @@ struct BaseMotionSpec {
   double ramp_duration_s = 2.0;   // blend time of every change of command
   /// The plan after standing. Empty: one segment of the three speeds below, forever.
   std::vector<MotionSegment> segments;
-  double forward_speed = 0.0;  // m/s
-  double lateral_speed = 0.0;  // m/s
-  double yaw_rate = 0.0;       // rad/s (turning in place when the speeds are zero)
+  double forward_speed = 0.0;      // m/s
+  double lateral_speed = 0.0;      // m/s
+  double yaw_rate = 0.0;           // rad/s (turning in place when the speeds are zero)
   double height_amplitude = 0.01;  // m, oscillation at twice the gait frequency when moving
   double roll_amplitude = 0.01;    // rad, at the gait frequency
   double pitch_amplitude = 0.005;  // rad, at twice the gait frequency

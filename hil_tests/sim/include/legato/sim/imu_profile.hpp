@@ -15,8 +15,8 @@ struct ImuProfile {
   double accel_turn_on_bias = 0.0;      // m/s^2, 1-sigma per axis
   double gyro_scale_sigma = 0.0;        // relative scale-factor error, 1-sigma per axis
   double accel_scale_sigma = 0.0;
-  double gyro_quantum = 0.0;            // rad/s, output resolution (0: none)
-  double accel_quantum = 0.0;           // m/s^2
+  double gyro_quantum = 0.0;   // rad/s, output resolution (0: none)
+  double accel_quantum = 0.0;  // m/s^2
 };
 
 /// The random-walk densities below are chosen so that the bias wanders by its data-sheet bias

@@ -38,9 +38,9 @@ struct LegErrors {
   /// Leg dynamics the estimator's static force model ignores (tau = tau_g - J^T f): each
   /// joint's measured torque also carries the link inertia times the joint acceleration and
   /// viscous + Coulomb friction of the hydraulic actuator.
-  double joint_inertia = 0.03;   // kg m^2, effective, per joint
-  double joint_viscous = 0.5;    // N m s / rad
-  double joint_coulomb = 1.0;    // N m (smoothed over 0.05 rad/s)
+  double joint_inertia = 0.03;  // kg m^2, effective, per joint
+  double joint_viscous = 0.5;   // N m s / rad
+  double joint_coulomb = 1.0;   // N m (smoothed over 0.05 rad/s)
 
   static LegErrors none() {
     LegErrors e;

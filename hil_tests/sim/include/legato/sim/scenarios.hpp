@@ -34,7 +34,6 @@ std::vector<std::string> scenario_names();
 /// Builds the named scenario for a robot whose base stands `standing_height` above the floor.
 /// `speed` (m/s, > 0) replaces the scenario's walking speed where it has one (stand-walk, trot).
 /// Returns false for an unknown name.
-bool make_scenario(const std::string& name, double standing_height, double speed,
-                   Scenario& out);
+bool make_scenario(const std::string& name, double standing_height, double speed, Scenario& out);
 
 }  // namespace legato::sim

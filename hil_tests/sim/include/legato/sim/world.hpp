@@ -13,14 +13,14 @@ namespace legato::sim {
 
 /// Surface textures (albedo patterns in [0, 1]); see docs/simulator.md for what each imitates.
 enum class Texture : int {
-  kConcrete = 0,    // industrial floor: low-contrast fine grain, nearly feature-less
-  kLabFloor = 1,    // lab floor: mottled vinyl with dark target lines across x
-  kBrick = 2,       // brick wall
-  kPoster = 3,      // high-contrast blobs (posters, equipment, clutter)
-  kPlainWall = 4,   // painted wall: almost uniform
-  kRock = 5,        // rock bed: high-contrast stones
-  kMetal = 6,       // crates and ramps: plates with rivet lines
-  kCeiling = 7,     // dark ceiling
+  kConcrete = 0,   // industrial floor: low-contrast fine grain, nearly feature-less
+  kLabFloor = 1,   // lab floor: mottled vinyl with dark target lines across x
+  kBrick = 2,      // brick wall
+  kPoster = 3,     // high-contrast blobs (posters, equipment, clutter)
+  kPlainWall = 4,  // painted wall: almost uniform
+  kRock = 5,       // rock bed: high-contrast stones
+  kMetal = 6,      // crates and ramps: plates with rivet lines
+  kCeiling = 7,    // dark ceiling
 };
 
 /// A ramp of the floor along x: the height rises by `rise` over [x_start, x_start + length]
@@ -104,13 +104,12 @@ class World {
 
  private:
   [[nodiscard]] double rock_height(double x, double y) const;
-  [[nodiscard]] bool raycast_floor(const Vec3& o, const Vec3& d, double max_range,
-                                   double& s) const;
+  [[nodiscard]] bool raycast_floor(const Vec3& o, const Vec3& d, double max_range, double& s) const;
   [[nodiscard]] double value_noise(double x, double y, std::uint64_t salt) const;
 
   WorldSpec spec_;
-  double feature_top_ = 0.0;   // highest point of ramps + rocks
-  double max_slope_ = 0.0;     // Lipschitz bound of floor_height, for safe ray marching
+  double feature_top_ = 0.0;  // highest point of ramps + rocks
+  double max_slope_ = 0.0;    // Lipschitz bound of floor_height, for safe ray marching
   double feature_x_min_ = 0.0, feature_x_max_ = 0.0;  // floor is z = 0 outside
 };
 
