@@ -97,7 +97,7 @@ DatasetSummary record_dataset(const RobotModel& model,
   s.gait = scenario.gait;
   if (!imu_profile_by_name(o.imu, s.imu))
     throw std::runtime_error("record_dataset: unknown IMU profile " + o.imu);
-  s.joints = {1e-4, 5e-3, 0.5};
+  s.joints = hyq_joint_sensors();
   s.seed = o.seed;
   s.errors = o.errors;
   RobotSimulator sim(model, nominal_q, s);

@@ -81,6 +81,8 @@ void RobotSimulator::impact_vibration(double t, Vec3& accel, Vec3& gyro) const {
   }
 }
 
+JointSensorNoise hyq_joint_sensors() { return {1e-4, 5e-3, 0.5, 2.0 * M_PI / 65536.0}; }
+
 Vec3 RobotSimulator::gaussian3(double sigma) {
   if (sigma <= 0.0) return Vec3::Zero();
   const double x = normal_(rng_), y = normal_(rng_), z = normal_(rng_);
@@ -128,7 +130,13 @@ const SimSample& RobotSimulator::step() {
         const auto episode =
             static_cast<std::uint64_t>(std::max(0.0, t_touchdown / err.soft_episode_s));
         double sink = err.stance_settle;
-        if (hash_uniform(spec_.seed, 999, episode) < err.soft_fraction) sink += err.soft_sink;
+        // Exactly soft_fraction of the episodes are soft, evenly spread from a seeded phase
+        // (episode e is soft when floor(e f + phase) steps up at e + 1): a run's drift does not
+        // hinge on how many soft episodes the dice gave it.
+        const double frac = err.soft_fraction, phase = hash_uniform(spec_.seed, 999, 0);
+        const auto e = static_cast<double>(episode);
+        if (frac > 0.0 && std::floor((e + 1.0) * frac + phase) > std::floor(e * frac + phase))
+          sink += err.soft_sink;
         extra.z() -= sink * (ph * ph * ph * (10 - 15 * ph + 6 * ph * ph));
         extra_rate.z() -= sink * (30 * ph * ph * (1 - ph) * (1 - ph) * ph_rate);
       }
@@ -168,6 +176,11 @@ const SimSample& RobotSimulator::step() {
     const Vec3 foot_b = R_wb.transpose() * rel_w;
     foot_force_w[lu] =
         load_sum > 0 ? Vec3(f_total * (feet[lu].load_weight / load_sum)) : Vec3::Zero();
+    const double since_touchdown = t - touchdown_time_[lu];
+    const ImpactVibration& imp = spec_.vibration;
+    if (feet[lu].stance && since_touchdown >= 0.0 && since_touchdown < imp.impact_duration_s)
+      foot_force_w[lu].z() +=
+          imp.impact_force_n * std::sin(M_PI * since_touchdown / imp.impact_duration_s);
     // Compliance: the loaded leg is shorter than its rigid model, so the joints stand where the
     // rigid leg would put the foot `deflection` beyond the real foot, along the hip-foot line.
     const Vec3 hip_to_foot = (foot_b - leg.joints[0].origin_xyz).normalized();
@@ -215,6 +228,10 @@ const SimSample& RobotSimulator::step() {
       // Model angle = sign * raw + offset  =>  raw = sign * (model - offset).
       s.position[j] = jm.sign * (q_[lu][j] - jm.offset - encoder_offset_[lu][j]) +
                       spec_.joints.position_sigma * normal_(rng_);
+      if (spec_.joints.position_resolution > 0.0) {
+        const double step = spec_.joints.position_resolution;
+        s.position[j] = step * std::round(s.position[j] / step);
+      }
       s.velocity[j] = jm.sign * qd[j] + spec_.joints.velocity_sigma * normal_(rng_);
       s.torque[j] = jm.sign * tau[j] + spec_.joints.torque_sigma * normal_(rng_);
     }

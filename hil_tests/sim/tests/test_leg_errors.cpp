@@ -26,7 +26,7 @@ eval::DdtResult run(const LegErrors& errors, const ImuProfile& imu, double secon
   s.motion.world = &world;
   s.gait = sc.gait;
   s.imu = imu;
-  s.joints = {1e-4, 5e-3, 0.5};
+  s.joints = hyq_joint_sensors();
   s.errors = errors;
   RobotSimulator simulator(cfg.robot, cfg.nominal_q, s);
   EstimatorParams p = cfg.estimator;

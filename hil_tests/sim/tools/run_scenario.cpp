@@ -18,7 +18,7 @@ RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& sce
   s.motion.world = &world;
   s.gait = scenario.gait;
   sim::imu_profile_by_name(imu, s.imu);
-  s.joints = {1e-4, 5e-3, 0.5};  // encoder 0.1 mrad, velocity 5 mrad/s, torque 0.5 N m
+  s.joints = sim::hyq_joint_sensors();
   s.seed = o.seed;
   s.errors = o.errors;
   if (!o.vibration) s.vibration = sim::ImpactVibration::none();

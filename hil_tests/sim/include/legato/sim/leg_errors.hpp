@@ -23,14 +23,14 @@ struct LegErrors {
   double slip_probability = 0.25;
   double slip_max = 0.04;  // m
   /// Soft-terrain episodes (mats, gravel): a stance foot sinks by soft_sink over its stance.
-  /// Episodes of soft_episode_s, a soft_fraction of them soft (drawn per episode).
+  /// Episodes of soft_episode_s, a soft_fraction of them soft (evenly spread, seeded phase).
   double soft_sink = 0.004;  // m
   double soft_fraction = 0.25;
   double soft_episode_s = 8.0;
   /// Every stance foot also settles into the floor by stance_settle over its stance: the rubber
   /// foot pad creeps under the load and floor mats and joints give. Seen by the legs as the base
   /// rising: the Z drift of Table II.
-  double stance_settle = 0.0016;  // m
+  double stance_settle = 0.0012;  // m
   /// Residual of the IMU-to-kinematics (base frame) alignment: the true mounting differs from
   /// the config's by this roll, pitch, yaw. A machined mount and a gravity check leave about a
   /// degree: nobody calibrates it against the legs' kinematics on a hydraulic trunk.

@@ -15,10 +15,15 @@
 namespace legato::sim {
 
 struct JointSensorNoise {
-  double position_sigma = 0.0;  // rad
-  double velocity_sigma = 0.0;  // rad/s
-  double torque_sigma = 0.0;    // N m
+  double position_sigma = 0.0;       // rad
+  double velocity_sigma = 0.0;       // rad/s
+  double torque_sigma = 0.0;         // N m
+  double position_resolution = 0.0;  // rad, encoder step (0: continuous)
 };
+
+/// HyQ's joint sensors: 16-bit absolute encoders (9.6e-5 rad steps) with 0.1 mrad noise, joint
+/// rates with 5 mrad/s, torques (load cells) with 0.5 N m.
+JointSensorNoise hyq_joint_sensors();
 
 /// A stance foot of `leg` slides with `velocity_world` during [start_s, end_s].
 struct SlipSpec {
@@ -36,7 +41,11 @@ struct ImpactVibration {
   double gyro_amplitude = 0.05;  // rad/s per touchdown, about the trunk's x and y
   double frequency_hz = 60.0;
   double decay_s = 0.015;
-  static ImpactVibration none() { return {0.0, 0.0, 60.0, 0.015}; }
+  /// The touchdown's force transient on the foot (half sine), seen by the joint torques: the
+  /// foot's momentum stopped by the ground. Motion is prescribed, so it moves nothing.
+  double impact_force_n = 250.0;
+  double impact_duration_s = 0.012;
+  static ImpactVibration none() { return {0.0, 0.0, 60.0, 0.015, 0.0, 0.012}; }
 };
 
 struct SimulatorSpec {
