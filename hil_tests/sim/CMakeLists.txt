@@ -12,6 +12,9 @@ if(LEGATO_BUILD_TESTS)
   # Experiment 1 through the estimator for 300 s per IMU: release only (label sim).
   legato_add_test(NAME sim_leg_errors_test SOURCES tests/test_leg_errors.cpp
                   LIBS legato_sim legato_eval legato_config LABELS sim)
+  add_test(NAME sim_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_cli.sh
+           $<TARGET_FILE:legato-sim>)
+  set_tests_properties(sim_cli_test PROPERTIES LABELS sim)
   # World geometry, camera and LIDAR against closed-form geometry.
   legato_add_test(NAME sim_simulator_test SOURCES tests/test_simulator.cpp
                   LIBS legato_sim legato_config LABELS unit)

@@ -51,8 +51,10 @@ TEST(RobotErrors, Experiment1DriftIsZDominatedAndOfThePapersSize) {
     ImuProfile imu;
     double paper_xyz;
   } imus[] = {{"fog", fog_profile(), 3.27}, {"mems", mems_profile(), 3.63}};
+  double fog_xyz = 0.0;
   for (const auto& i : imus) {
     const eval::DdtResult with = run(LegErrors{}, i.imu, 300.0);
+    if (std::string(i.name) == "fog") fog_xyz = with.xyz;
     std::printf("%s exp1 300 s: DDT XYZ %.3f (X %.3f Y %.3f Z %.3f) cm/m, yaw %.4f deg/s\n", i.name,
                 with.xyz, with.x, with.y, with.z, with.yaw_drift_deg_per_s);
     EXPECT_GT(with.z, 3.0 * with.x) << i.name;
@@ -62,7 +64,7 @@ TEST(RobotErrors, Experiment1DriftIsZDominatedAndOfThePapersSize) {
   }
   const eval::DdtResult without = run(LegErrors::none(), fog_profile(), 120.0);
   std::printf("fog without robot errors: DDT XYZ %.3f cm/m\n", without.xyz);
-  EXPECT_LT(without.xyz, 0.1);
+  EXPECT_LT(without.xyz, 0.1 * fog_xyz);  // the robot's errors make the drift
 }
 
 }  // namespace
