@@ -90,7 +90,8 @@ void write_tum(const std::vector<PosePoint>& trajectory, const std::string& path
                  static_cast<double>(p.time_ns) * 1e-9, p.position.x(), p.position.y(),
                  p.position.z(), q.x(), q.y(), q.z(), q.w());
   }
-  std::fclose(f);
+  const bool failed = std::ferror(f) != 0;
+  if (std::fclose(f) != 0 || failed) throw std::runtime_error("write_tum: cannot write " + path);
 }
 
 }  // namespace legato::eval

@@ -31,9 +31,12 @@ void check_same_length(const std::vector<PosePoint>& a, const std::vector<PosePo
 }  // namespace
 
 PoseError pose_error_eq11(const PosePoint& e, const PosePoint& c) {
+  // T is the world-to-base transform a registration against the prior map returns, the inverse
+  // of the pose: T = [R^T, -R^T t]. Then T_e T_c^-1 = [Re^T Rc, Re^T (tc - te)]: the translation
+  // error is |te - tc| wherever the origin lies, the rotation error the angle of Re^T Rc.
   const Mat3 Re = e.orientation.toRotationMatrix(), Rc = c.orientation.toRotationMatrix();
-  const Mat3 dR = Re * Rc.transpose();
-  const Vec3 dt = e.position - dR * c.position;  // [Re te; 0 1] [Rc^T -Rc^T tc; 0 1]
+  const Mat3 dR = Re.transpose() * Rc;
+  const Vec3 dt = Re.transpose() * (c.position - e.position);
   return {dt.norm(), geodesic_deg(dR)};
 }
 

@@ -33,14 +33,16 @@ TEST(PoseErrorEq11, TranslationAndGeodesicAngle) {
   PoseError err = pose_error_eq11(e, c);
   EXPECT_NEAR(err.translation_m, 0.05, 1e-12);
   EXPECT_NEAR(err.rotation_deg, 0.0, 1e-6);
-  // A rotation error of 2 deg about an oblique axis, with the position of the same pose: the
-  // translation of T_e T_c^-1 is t_e - dR t_c.
+  // A rotation error of 2 deg about an oblique axis, 20 m from the origin: the rotation error
+  // is 2 deg and the position error stays the position's, not the lever arm of the origin.
+  c.position = Vec3(20.0, -3.0, 0.6);
   e = c;
   const Quat dq(Eigen::AngleAxisd(2.0 * M_PI / 180.0, Vec3(1, 1, 0).normalized()));
   e.orientation = dq * c.orientation;
+  e.position += Vec3(0.0, 0.0, 0.03);
   err = pose_error_eq11(e, c);
   EXPECT_NEAR(err.rotation_deg, 2.0, 1e-9);
-  EXPECT_NEAR(err.translation_m, (c.position - dq * c.position).norm(), 1e-12);
+  EXPECT_NEAR(err.translation_m, 0.03, 1e-12);
 }
 
 TEST(PoseErrorEq11, OneEvaluationPerSweep) {

@@ -100,6 +100,9 @@ DatasetSummary record_dataset(const RobotModel& model,
   s.joints = hyq_joint_sensors();
   s.seed = o.seed;
   s.errors = o.errors;
+  if (!o.vibration) s.vibration = ImpactVibration::none();
+  if (!(o.camera_rate_hz > 0.0 && o.camera_rate_hz <= 100.0))
+    throw std::runtime_error("record_dataset: camera rate must be in (0, 100] Hz");
   RobotSimulator sim(model, nominal_q, s);
   const double duration = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
   const long n = std::lround(duration * s.rate_hz);
@@ -128,6 +131,12 @@ DatasetSummary record_dataset(const RobotModel& model,
     std::fprintf(f, "# legato dataset (docs/dataset.md)\nformat_version: 1\n");
     std::fprintf(f, "scenario: %s\ndescription: \"%s\"\nworld: %s\n", scenario.name.c_str(),
                  scenario.description.c_str(), scenario.world.name.c_str());
+    const Vec3& m = o.errors.imu_mount_rpy;
+    std::fprintf(f,
+                 "# imu.csv is in the true IMU frame: the config's mounting rotated by this\n"
+                 "# roll, pitch, yaw (the simulated alignment residual, rad)\n"
+                 "imu_mount_error_rpy: [%.6f, %.6f, %.6f]\n",
+                 m.x(), m.y(), m.z());
     std::fprintf(f, "seed: %llu\nimu_profile: %s\nduration_s: %.3f\n",
                  static_cast<unsigned long long>(o.seed), o.imu.c_str(), duration);
     std::fprintf(f, "start_time_ns: %lld\nimu_rate_hz: %.1f\njoint_rate_hz: %.1f\n",
@@ -205,7 +214,11 @@ DatasetSummary record_dataset(const RobotModel& model,
   CameraFrame frame;
   LidarScan scan;
   std::vector<std::uint8_t> scratch;
-  const long camera_every = std::lround(s.rate_hz / o.camera_rate_hz);
+  // Frame i is captured at the tick nearest to i / rate: the rate holds on average whether or
+  // not it divides 1 kHz.
+  auto camera_tick = [&](long i) {
+    return std::lround(static_cast<double>(i) * s.rate_hz / o.camera_rate_hz);
+  };
   const long lidar_every = std::lround(s.rate_hz / lidar_spec.scan_rate_hz);
   for (long k = 0; k < n; ++k) {
     const SimSample& smp = sim.step();
@@ -240,12 +253,14 @@ DatasetSummary record_dataset(const RobotModel& model,
                    gt.orientation.w());
     }
     ++sum.imu_samples;
-    if (o.camera && k % camera_every == 0) {
+    if (o.camera && k == camera_tick(sum.camera_frames)) {
       const auto r0 = Clock::now();
       const Mat3 R_wb = gt.orientation.toRotationMatrix();
       const Mat3 R_wc = R_wb * cam_spec.R_base_cam;
       const Vec3 p_wc = gt.position + R_wb * cam_spec.t_base_cam;
-      const Vec3 w_cam = cam_spec.R_base_cam.transpose() * gt.angular_velocity_base;
+      // The trunk's rotation, and its vibration after touchdowns, blur the image.
+      const Vec3 w_base = gt.angular_velocity_base + model.R_base_imu * sim.vibration_rate();
+      const Vec3 w_cam = cam_spec.R_base_cam.transpose() * w_base;
       camera.render(R_wc, p_wc, w_cam, t, frame);
       frame.capture_time_ns = gt.time_ns;
       frame.arrival_time_ns = gt.time_ns + std::llround(cam_spec.latency_s * 1e9);

@@ -8,6 +8,26 @@
 
 namespace legato::sim {
 
+namespace {
+
+/// The trunk's vibration after a touchdown as a bump g(s) = s^3 e^(-s/tau) sin(w s): it starts at
+/// rest with zero jerk and ends (cut at 25 tau, e^-25) at rest in place (g = g' = g'' = 0), so the
+/// IMU's vibration integrates to zero velocity and displacement and zero attitude. Displacement
+/// bump
+/// -> accelerometer g''; angle bump -> gyro g' (and the accelerometer sees gravity tilted by g).
+struct Bump {
+  double g, d1, d2;  // g, g', g''
+};
+Bump bump(double s, double tau, double w) {
+  const double e = std::exp(-s / tau), sn = std::sin(w * s), cs = std::cos(w * s);
+  const double u = s * s * s * e;
+  const double u1 = (3.0 * s * s - s * s * s / tau) * e;
+  const double u2 = (6.0 * s - 6.0 * s * s / tau + s * s * s / (tau * tau)) * e;
+  return {u * sn, u1 * sn + u * w * cs, u2 * sn + 2.0 * u1 * w * cs - u * w * w * sn};
+}
+
+}  // namespace
+
 TrotGait RobotSimulator::make_gait(const RobotModel& model,
                                    const std::array<LegJointVec, kMaxLegs>& nominal_q,
                                    const BaseMotion& motion, const GaitSpec& gait) {
@@ -61,23 +81,38 @@ RobotSimulator::RobotSimulator(const RobotModel& model,
     accel_scale_[a] = spec_.imu.accel_scale_sigma * n01(err_rng);
   }
   touchdown_time_.fill(-1e300);
+  // Peaks of the vibration's shapes, so that the amplitudes are the largest values seen.
+  const ImpactVibration& v = spec_.vibration;
+  bump_peaks_ = Vec3(1.0, 1.0, 0.0);
+  if (v.decay_s > 0.0) {
+    const double w = 2.0 * M_PI * v.frequency_hz;
+    Vec3 peaks = Vec3::Zero();
+    for (int i = 0; i <= 4000; ++i) {
+      const Bump b = bump(25.0 * v.decay_s * i / 4000.0, v.decay_s, w);
+      peaks.x() = std::max(peaks.x(), std::abs(b.d2));
+      peaks.y() = std::max(peaks.y(), std::abs(b.d1));
+    }
+    if (peaks.x() > 0.0 && peaks.y() > 0.0) bump_peaks_ = peaks;
+  }
 }
 
-void RobotSimulator::impact_vibration(double t, Vec3& accel, Vec3& gyro) const {
+void RobotSimulator::impact_vibration(double t, Vec3& accel, Vec3& gyro, Vec3& angle) const {
   accel.setZero();
   gyro.setZero();
+  angle.setZero();
   const ImpactVibration& v = spec_.vibration;
   if (v.decay_s <= 0.0 || (v.accel_amplitude == 0.0 && v.gyro_amplitude == 0.0)) return;
   const double w = 2.0 * M_PI * v.frequency_hz;
   for (int l = 0; l < model_.num_legs; ++l) {
     const double s = t - touchdown_time_[static_cast<std::size_t>(l)];
-    if (s < 0.0 || s > 8.0 * v.decay_s) continue;
-    const double e =
-        std::exp(-s / v.decay_s) * (std::cos(w * s) - std::sin(w * s) / (w * v.decay_s));
+    if (s < 0.0 || s > 25.0 * v.decay_s) continue;
+    const Bump b = bump(s, v.decay_s, w);
     // Front legs pitch the trunk one way, hind legs the other; left and right roll it.
     const double fore = l % 4 < 2 ? 1.0 : -1.0, left = l % 2 == 0 ? 1.0 : -1.0;
-    accel += v.accel_amplitude * e * Vec3(0.2 * fore, 0.1 * left, 1.0);
-    gyro += v.gyro_amplitude * e * Vec3(left, -fore, 0.0);
+    accel += v.accel_amplitude * (b.d2 / bump_peaks_.x()) * Vec3(0.2 * fore, 0.1 * left, 1.0);
+    const Vec3 axis(left, -fore, 0.0);
+    gyro += v.gyro_amplitude * (b.d1 / bump_peaks_.y()) * axis;
+    angle += v.gyro_amplitude * (b.g / bump_peaks_.y()) * axis;
   }
 }
 
@@ -246,10 +281,13 @@ const SimSample& RobotSimulator::step() {
   const double sq = std::sqrt(spec_.rate_hz);  // white noise per sample: density * sqrt(rate)
   ImuSample& imu = out_.imu;
   imu.time_ns = t_ns;
-  Vec3 vib_accel, vib_gyro;
-  impact_vibration(t, vib_accel, vib_gyro);
+  Vec3 vib_accel, vib_gyro, vib_angle;
+  impact_vibration(t, vib_accel, vib_gyro, vib_angle);
+  vibration_gyro_ = vib_gyro;
   const Vec3 w_i = R_wi.transpose() * w + vib_gyro;
-  const Vec3 f_i = R_wi.transpose() * (a_imu - g_w) + vib_accel;
+  // The vibrating IMU is tilted by vib_angle: Exp(angle)^T f ~ f - angle x f.
+  const Vec3 f_rigid = R_wi.transpose() * (a_imu - g_w);
+  const Vec3 f_i = f_rigid - vib_angle.cross(f_rigid) + vib_accel;
   imu.angular_rate = w_i + gyro_scale_.cwiseProduct(w_i) + gyro_bias_ +
                      gaussian3(spec_.imu.gyro_noise_density * sq);
   imu.specific_force = f_i + accel_scale_.cwiseProduct(f_i) + accel_bias_ +

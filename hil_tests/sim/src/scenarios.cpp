@@ -48,10 +48,11 @@ void set_crawl(Scenario& s) {
 /// Experiment 2: back and forth along the industrial area (or forward only), turning in place.
 Scenario industrial_log(const std::string& name, bool crawl, double duration_s, double length,
                         bool forward_and_back, double rpm, bool light, double height,
-                        double trot_speed) {
+                        double trot_speed, bool night = false) {
   Scenario s;
   s.name = name;
   s.world = industrial_arena(length);
+  if (night) s.world.lighting = {{0.0, 0.05}};  // Log 1 was recorded at night (paper §VII-B-a)
   s.duration_s = s.paper_duration_s = duration_s;
   s.lidar_rpm = rpm;
   s.onboard_light = light;
@@ -82,7 +83,8 @@ Scenario industrial_log(const std::string& name, bool crawl, double duration_s, 
                   " s, " + std::to_string(static_cast<int>(length)) + " x 5 m, " +
                   (forward_and_back ? "F/B" : "F") + ", laser " +
                   std::to_string(static_cast<int>(rpm)) + " RPM, ramp" +
-                  (s.world.rock_beds.empty() ? "" : " and rock bed");
+                  (s.world.rock_beds.empty() ? "" : " and rock bed") + (night ? ", night" : "") +
+                  (light ? ", on-board lamp" : "");
   return s;
 }
 
@@ -119,7 +121,8 @@ bool make_scenario(const std::string& name, double standing_height, double speed
     return true;
   }
   if (name == "log1") {
-    out = industrial_log(name, true, 869, 20, true, 5, false, standing_height, trot_speed);
+    // At night with the on-board LED lights (paper §VII-B-a).
+    out = industrial_log(name, true, 869, 20, true, 5, true, standing_height, trot_speed, true);
     return true;
   }
   if (name == "log2") {

@@ -121,6 +121,30 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
     }
   }
 
+  // SGM finds no match where the image has no texture above the sensor noise (feature-less
+  // concrete, dark phases): no depth where the sharp image's 3 x 3 contrast is below
+  // sgm_min_contrast grey levels.
+  if (spec_.sgm_min_contrast > 0.0) {
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const std::size_t k =
+            static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
+        if (frame.depth[k] == 0.0F) continue;
+        float lo = radiance_[k], hi = radiance_[k];
+        for (int dv = -1; dv <= 1; ++dv) {
+          for (int du = -1; du <= 1; ++du) {
+            const int uu = std::clamp(u + du, 0, w - 1), vv = std::clamp(v + dv, 0, h - 1);
+            const float r = radiance_[static_cast<std::size_t>(vv) * static_cast<std::size_t>(w) +
+                                      static_cast<std::size_t>(uu)];
+            lo = std::min(lo, r);
+            hi = std::max(hi, r);
+          }
+        }
+        if (static_cast<double>(hi - lo) < spec_.sgm_min_contrast) frame.depth[k] = 0.0F;
+      }
+    }
+  }
+
   // Motion blur: the camera's rotation moves pixel (x, y) (normalised coordinates) in the image
   // at fx (x y wx - (1 + x^2) wy + y wz), fy ((1 + y^2) wx - x y wy - x wz), whatever the depth
   // (rotation only; the translation's flow over 10 ms is negligible). Over the exposure each

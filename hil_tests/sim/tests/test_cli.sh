@@ -44,4 +44,5 @@ expect_error "--imu must be" run --imu gyro
 expect_error "--duration must be" run --duration abc
 expect_error "record needs --out" record --scenario exp1 --duration 12
 expect_error "unknown command" walk
+expect_error "--imu must be mems, fog" record --scenario exp1 --imu both --out "$tmp/d"
 echo "test_cli.sh: all checks passed"

@@ -36,7 +36,7 @@ DatasetSummary record(const std::string& dir, std::uint64_t seed) {
   Scenario sc;
   EXPECT_TRUE(make_scenario("log4", standing_height(hyq().robot, hyq().nominal_q), 0.0, sc));
   DatasetOptions o;
-  o.duration_s = 4.0;
+  o.duration_s = 2.0;
   o.seed = seed;
   o.imu = "mems";
   o.camera_width = 48;
@@ -49,16 +49,16 @@ DatasetSummary record(const std::string& dir, std::uint64_t seed) {
 TEST(Dataset, WritesEveryStream) {
   const std::string dir = ::testing::TempDir() + "legato_dataset_a";
   const DatasetSummary s = record(dir, 11);
-  EXPECT_EQ(s.imu_samples, 4000);
-  EXPECT_EQ(s.camera_frames, 8);
-  EXPECT_EQ(s.lidar_scans, 160);
-  EXPECT_EQ(count_lines(dir + "/imu.csv"), 4001);
-  EXPECT_EQ(count_lines(dir + "/joints.csv"), 4001);
-  EXPECT_EQ(count_lines(dir + "/ground_truth.csv"), 4001);
-  EXPECT_EQ(count_lines(dir + "/ground_truth.tum"), 401);
-  EXPECT_EQ(count_lines(dir + "/camera/frames.csv"), 9);
-  EXPECT_EQ(count_lines(dir + "/lidar/scans.csv"), 161);
-  EXPECT_EQ(fs::file_size(dir + "/lidar/ranges.f32"), 160u * 1081u * 4u);
+  EXPECT_EQ(s.imu_samples, 2000);
+  EXPECT_EQ(s.camera_frames, 4);
+  EXPECT_EQ(s.lidar_scans, 80);
+  EXPECT_EQ(count_lines(dir + "/imu.csv"), 2001);
+  EXPECT_EQ(count_lines(dir + "/joints.csv"), 2001);
+  EXPECT_EQ(count_lines(dir + "/ground_truth.csv"), 2001);
+  EXPECT_EQ(count_lines(dir + "/ground_truth.tum"), 201);
+  EXPECT_EQ(count_lines(dir + "/camera/frames.csv"), 5);
+  EXPECT_EQ(count_lines(dir + "/lidar/scans.csv"), 81);
+  EXPECT_EQ(fs::file_size(dir + "/lidar/ranges.f32"), 80u * 1081u * 4u);
   // 12 joints x (q, qd, tau) + time.
   std::ifstream joints(dir + "/joints.csv");
   std::string header;
@@ -99,7 +99,7 @@ TEST(Dataset, SameSeedSameBytes) {
     EXPECT_EQ(read_all(entry.path()), read_all(fs::path(b) / rel)) << rel;
     ++files;
   }
-  EXPECT_EQ(files, 8 + 2 * 8);  // yaml, 5 csv, tum, ranges + a grey and a depth per frame
+  EXPECT_EQ(files, 8 + 2 * 4);  // yaml, 5 csv, tum, ranges + a grey and a depth per frame
   EXPECT_NE(read_all(fs::path(a) / "imu.csv"), read_all(fs::path(c) / "imu.csv"));
   EXPECT_NE(read_all(fs::path(a) / "lidar/ranges.f32"), read_all(fs::path(c) / "lidar/ranges.f32"));
   EXPECT_NE(read_all(fs::path(a) / "camera/grey/000003.pgm"),

@@ -22,8 +22,9 @@ const config::LegatoConfig& hyq() {
   return cfg;
 }
 
-/// exp1's first seconds of trotting, with `imu`, the model errors and vibration off.
-SimulatorSpec exp1_spec(const ImuProfile& imu, const World& world) {
+/// exp1's first seconds of trotting, with `imu`, the model errors and (unless asked) the
+/// touchdown vibration off.
+SimulatorSpec exp1_spec(const ImuProfile& imu, const World& world, bool vibration = false) {
   Scenario sc;
   EXPECT_TRUE(make_scenario("exp1", standing_height(hyq().robot, hyq().nominal_q), 0.0, sc));
   SimulatorSpec s;
@@ -32,7 +33,7 @@ SimulatorSpec exp1_spec(const ImuProfile& imu, const World& world) {
   s.gait = sc.gait;
   s.imu = imu;
   s.errors = LegErrors::none();
-  s.vibration = ImpactVibration::none();
+  if (!vibration) s.vibration = ImpactVibration::none();
   return s;
 }
 
@@ -44,9 +45,9 @@ struct StrapdownError {
 
 /// Integrates the IMU from the true initial state from t = 3 s (gait starting) for `seconds`,
 /// removing the true biases, and returns the final errors against the truth.
-StrapdownError integrate(const ImuProfile& imu, double seconds) {
+StrapdownError integrate(const ImuProfile& imu, double seconds, bool vibration = false) {
   const World world(lab_arena());
-  RobotSimulator sim(hyq().robot, hyq().nominal_q, exp1_spec(imu, world));
+  RobotSimulator sim(hyq().robot, hyq().nominal_q, exp1_spec(imu, world, vibration));
   for (int k = 0; k < 3000; ++k) sim.step();
   SimSample prev = sim.step();
   Mat3 R = prev.truth.imu_orientation.toRotationMatrix();
@@ -82,6 +83,19 @@ TEST(SimulatedImu, IdealIntegratesToTheTruth) {
               e.attitude, e.velocity, e.position);
   EXPECT_LT(e.attitude, 1e-5);
   EXPECT_LT(e.velocity, 2e-4);
+  EXPECT_LT(e.position, 1e-3);
+}
+
+TEST(SimulatedImu, TouchdownVibrationIsVibrationNotMotion) {
+  // Some 60 touchdowns of 3 m/s^2 and 0.05 rad/s in 10 s: integrated, they leave the IMU where
+  // the truth is (the bumps start and end at rest, in place).
+  const StrapdownError e = integrate(ideal_profile(), 10.0, true);
+  std::printf(
+      "ideal IMU with vibration, 10 s: attitude %.2e rad, velocity %.2e m/s, position "
+      "%.2e m\n",
+      e.attitude, e.velocity, e.position);
+  EXPECT_LT(e.attitude, 1e-5);
+  EXPECT_LT(e.velocity, 1e-4);
   EXPECT_LT(e.position, 1e-3);
 }
 

@@ -2,8 +2,10 @@
 // plane, the SGM noise sigma_z = k z^2, determinism, motion blur and the lighting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <vector>
 
 #include "legato/sim/stereo_camera.hpp"
@@ -66,6 +68,7 @@ TEST(StereoCamera, DepthOfTheFloorMatchesThePlane) {
   StereoCameraSpec s = small_spec();
   s.depth_noise_k = 0.0;
   s.read_noise = 0.0;
+  s.sgm_min_contrast = 0.0;  // geometry only: depth on every pixel
   StereoCamera cam(s, lab);
   const Mat3 R = look(0.15, 50.0 * kPi / 180.0);
   const Vec3 p(0.2, -0.1, 1.2);
@@ -90,7 +93,8 @@ TEST(StereoCamera, DepthOfTheFloorMatchesThePlane) {
 
 TEST(StereoCamera, DepthNoiseGrowsWithTheSquareOfDepth) {
   const World lab(lab_arena());
-  const StereoCameraSpec s = small_spec();  // default k = 0.0064
+  StereoCameraSpec s = small_spec();  // default k = 0.0064
+  s.sgm_min_contrast = 0.0;           // depth on every pixel
   StereoCamera cam(s, lab);
   const Mat3 R = look(0.0, 35.0 * kPi / 180.0);
   const Vec3 p(-1.0, 0.0, 1.0);
@@ -250,11 +254,17 @@ TEST(StereoCamera, DarkPhaseImagesAreDarker) {
   EXPECT_GT(mean(bright.grey), 60.0);
   EXPECT_LT(mean(dark.grey), 0.5 * mean(bright.grey));
   EXPECT_LT(mean(darker.grey), 0.8 * mean(dark.grey));  // the lamp helps in the dark
-  // Depth does not depend on the light.
-  int both = 0;
-  for (std::size_t k = 0; k < bright.depth.size(); ++k)
-    if (bright.depth[k] > 0.0F && dark.depth[k] > 0.0F) ++both;
-  EXPECT_GT(both, 15000);
+  // SGM needs texture above the noise: the feature-less concrete keeps its depth in bright light
+  // and loses it in the dark; the lamp gives some of it back.
+  auto valid = [](const CameraFrame& f) {
+    return std::count_if(f.depth.begin(), f.depth.end(), [](float d) { return d > 0.0F; });
+  };
+  std::printf("pixels with depth: bright %ld, dark with lamp %ld, dark without %ld of %zu\n",
+              static_cast<long>(valid(bright)), static_cast<long>(valid(dark)),
+              static_cast<long>(valid(darker)), bright.depth.size());
+  EXPECT_GT(valid(bright), 8000);
+  EXPECT_LT(valid(darker), valid(bright) / 2);
+  EXPECT_GE(valid(dark), valid(darker));
 }
 
 }  // namespace

@@ -112,6 +112,7 @@ std::string parse(int argc, char** argv, Options& o) {
   o.command = argv[1];
   if (o.command != "list" && o.command != "run" && o.command != "record")
     return "unknown command '" + o.command + "' (list, run or record)";
+  bool imu_given = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--no-vibration") {
@@ -136,6 +137,7 @@ std::string parse(int argc, char** argv, Options& o) {
       o.duration_s = x;
     } else if (a == "--imu") {
       o.imu = v;
+      imu_given = true;
     } else if (a == "--seed") {
       char* end = nullptr;
       o.seed = std::strtoull(v.c_str(), &end, 10);
@@ -166,6 +168,7 @@ std::string parse(int argc, char** argv, Options& o) {
       return "unknown option " + a;
     }
   }
+  if (o.command == "record" && !imu_given) o.imu = "fog";  // a dataset has one IMU
   return {};
 }
 
@@ -193,8 +196,6 @@ int main(int argc, char** argv) {
     imus = {"mems", "fog"};
   else if (o.imu == "mems" || o.imu == "fog")
     imus = {o.imu};
-  else if (o.imu == "both")
-    imus = {"fog"};
   else
     return usage("--imu must be mems, fog" + std::string(o.command == "run" ? " or both" : ""));
 
@@ -223,6 +224,7 @@ int main(int argc, char** argv) {
       d.seed = o.seed;
       d.imu = imus.front();
       d.errors = errors;
+      d.vibration = o.vibration;
       d.camera = o.camera;
       d.lidar = o.lidar;
       d.camera_width = o.camera_width;

@@ -167,6 +167,7 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"impacts\":" << c.impacts << "}}";
   }
   out << "]}\n";
+  if (!out.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 void write_run_files(const std::string& dir, const ReportContext& ctx, const RunResult& r) {
@@ -179,6 +180,7 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
     f << "end_time_s,ddt_xyz_cm_per_m\n";
     for (std::size_t i = 0; i < r.ddt.window_xyz.size(); ++i)
       f << r.ddt.window_end_s[i] << "," << r.ddt.window_xyz[i] << "\n";
+    if (!f.flush()) throw std::runtime_error("cannot write " + d + "/ddt_windows.csv");
   }
   if (!is_experiment1(ctx) && r.eq11.count > 0) {
     std::ofstream f(d + "/eq11.csv");
@@ -186,6 +188,7 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
     for (std::size_t i = 0; i < r.eq11.times_s.size(); ++i)
       f << r.eq11.times_s[i] << "," << r.eq11.translation_m[i] << "," << r.eq11.rotation_deg[i]
         << "\n";
+    if (!f.flush()) throw std::runtime_error("cannot write " + d + "/eq11.csv");
   }
 }
 
@@ -199,7 +202,9 @@ void write_report_md(const std::string& dir, const ReportContext& ctx,
   std::fprintf(f, "\n## Plots\n\n");
   std::fprintf(f, "![top view](top_view.png)\n\n![error over time](error_over_time.png)\n\n");
   std::fprintf(f, "![DDT histogram](ddt_histogram.png)\n");
-  if (!is_experiment1(ctx)) std::fprintf(f, "\n![eq. 11 errors](eq11.png)\n");
+  bool any_eq11 = false;
+  for (const auto& r : runs) any_eq11 = any_eq11 || r.eq11.count > 0;
+  if (!is_experiment1(ctx) && any_eq11) std::fprintf(f, "\n![eq. 11 errors](eq11.png)\n");
   std::fprintf(f,
                "\nFiles: results.json; per IMU `<imu>/estimate.tum`, `<imu>/ground_truth.tum` "
                "(TUM format: evo reads them), `<imu>/ddt_windows.csv`%s.\n",

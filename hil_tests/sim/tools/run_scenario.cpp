@@ -57,6 +57,18 @@ RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& sce
       r.truth.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
     }
   }
+  // The estimator's world starts at the base's first pose (its own origin); express the estimate
+  // in the truth's world through the first running sample, so that eq. 11, the plots and the
+  // TUM files compare poses in one frame (DDT, ATE and RPE do not depend on it).
+  if (!r.estimate.empty()) {
+    const Quat dq =
+        (r.truth.front().orientation * r.estimate.front().orientation.conjugate()).normalized();
+    const Vec3 dp = r.truth.front().position - dq * r.estimate.front().position;
+    for (eval::PosePoint& e : r.estimate) {
+      e.position = dq * e.position + dp;
+      e.orientation = (dq * e.orientation).normalized();
+    }
+  }
   r.duration_s = duration;
   r.ddt = eval::drift_per_distance_traveled(r.estimate, r.truth);
   r.ate = eval::absolute_trajectory_error(r.estimate, r.truth);

@@ -39,7 +39,7 @@ DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
                                       const DdtOptions& options = {});
 
 /// Writes a trajectory in the TUM format (timestamp tx ty tz qx qy qz qw; seconds), which evo and
-/// similar tools read.
+/// similar tools read. Throws std::runtime_error when the file cannot be written.
 void write_tum(const std::vector<PosePoint>& trajectory, const std::string& path);
 
 }  // namespace legato::eval

@@ -2,7 +2,8 @@
 // Trajectory errors beside the paper's DDT (eq. 10):
 //  - the pose error of eq. 11, dT = T_e T_c^-1, as translation ||dt|| and geodesic rotation
 //    angle of dR (paper §VII-B; T_c is the pose registered against the prior map, here the
-//    simulator's ground truth at the end of each full laser sweep);
+//    simulator's ground truth at the end of each full laser sweep). T is the world-to-base
+//    transform (the inverse of the pose), so ||dt|| = ||t_e - t_c|| whatever the origin;
 //  - ATE: RMSE of the positions after the rigid alignment (rotation + translation, no scale) of
 //    the estimate to the truth that minimises it (Horn's closed form, as evo's `ape -a`);
 //  - RPE: RMSE of the relative pose error over a fixed time step (as evo's `rpe --delta`).

@@ -30,6 +30,7 @@ struct DatasetOptions {
   std::uint64_t seed = 1;
   std::string imu = "fog";  // mems | fog | ideal
   LegErrors errors{};
+  bool vibration = true;  // touchdown impacts (ImpactVibration); false: none
   bool camera = true;
   int camera_width = 1024, camera_height = 1024;
   double camera_rate_hz = 10.0;

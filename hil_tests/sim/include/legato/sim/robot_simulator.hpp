@@ -34,8 +34,10 @@ struct SlipSpec {
 };
 
 /// Structural vibration of the trunk after each touchdown, seen by the IMU and not by the legs:
-/// a decaying oscillation a(t) = A e^(-t/tau) (cos wt - sin wt / (w tau)), which integrates to
-/// zero velocity (it is vibration, not motion). Hydraulic HyQ trotting: a few m/s^2 at 60 Hz.
+/// the second derivative of a displacement bump s^3 e^(-s/tau) sin(w s), scaled to a peak of
+/// accel_amplitude (and the first derivative of an angle bump for the gyro), so that it
+/// integrates to zero velocity and zero displacement: vibration, not motion. Hydraulic HyQ
+/// trotting: a few m/s^2 at 60 Hz.
 struct ImpactVibration {
   double accel_amplitude = 3.0;  // m/s^2 per touchdown, mostly vertical
   double gyro_amplitude = 0.05;  // rad/s per touchdown, about the trunk's x and y
@@ -102,6 +104,8 @@ class RobotSimulator {
   [[nodiscard]] const SimulatorSpec& spec() const { return spec_; }
   [[nodiscard]] const BaseMotion& motion() const { return motion_; }
   [[nodiscard]] double time_s() const { return static_cast<double>(tick_) / spec_.rate_hz; }
+  /// The trunk's vibration rate in the last sample (IMU frame): what blurs the camera at impacts.
+  [[nodiscard]] const Vec3& vibration_rate() const { return vibration_gyro_; }
 
  private:
   RobotModel model_;  // the true robot: the config's, with the link-length errors
@@ -123,14 +127,15 @@ class RobotSimulator {
   std::array<LegJointVec, kMaxLegs> previous_qd_{};
   std::array<double, kMaxLegs> touchdown_time_{};  // last touchdown of each leg (s), -inf: none
   Vec3 gyro_scale_ = Vec3::Zero(), accel_scale_ = Vec3::Zero();  // relative errors
-  Vec3 vibration_sign_ = Vec3::Ones();
+  Vec3 bump_peaks_ = Vec3::Ones();      // peaks of the vibration's accel and rate shapes
+  Vec3 vibration_gyro_ = Vec3::Zero();  // vibration rate of the last sample (IMU frame)
   Vec3 gyro_bias_ = Vec3::Zero(), accel_bias_ = Vec3::Zero();
   long tick_ = 0;
   SimSample out_{};
 
   Vec3 gaussian3(double sigma);
-  /// Vibration of the trunk (IMU frame) from the recent touchdowns: accel, gyro.
-  void impact_vibration(double t, Vec3& accel, Vec3& gyro) const;
+  /// Vibration of the trunk (IMU frame) from the recent touchdowns: accel, gyro, tilt angle.
+  void impact_vibration(double t, Vec3& accel, Vec3& gyro, Vec3& angle) const;
   static TrotGait make_gait(const RobotModel& model,
                             const std::array<LegJointVec, kMaxLegs>& nominal_q,
                             const BaseMotion& motion, const GaitSpec& gait);

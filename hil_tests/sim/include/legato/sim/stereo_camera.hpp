@@ -22,8 +22,11 @@ struct StereoCameraSpec {
   double exposure_s = 0.01;                  // shutter time: blur = image motion over it
   double depth_noise_k = 0.0064;             // sigma_z = k z^2 (SGM with 7 cm baseline)
   double min_depth = 0.4, max_depth = 15.0;  // m; outside: no depth (0)
-  double read_noise = 2.0;                   // grey levels, 1 sigma
-  double gain = 230.0;                       // grey level of albedo 1 under full light
+  /// SGM needs texture: no depth where the noise-free image's 3 x 3 contrast (max - min) is
+  /// below this many grey levels (0: depth everywhere).
+  double sgm_min_contrast = 3.0;
+  double read_noise = 2.0;  // grey levels, 1 sigma
+  double gain = 230.0;      // grey level of albedo 1 under full light
   /// Camera pose in the base frame: optical frame z forward, x right, y down; looking ahead and
   /// 15 deg down from the front of the base.
   Mat3 R_base_cam = Mat3::Identity();
