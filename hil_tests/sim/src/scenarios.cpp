@@ -110,7 +110,8 @@ bool make_scenario(const std::string& name, double standing_height, double speed
     // further every five cycles (1.5 m at first).
     const double v = speed > 0.0 ? speed : 0.3;
     for (int cycle = 0; plan_length(s.motion.segments) < s.duration_s; ++cycle) {
-      const double target = 1.5 + 0.1 * (cycle / 5);
+      const int moves = cycle / 5;  // the target moves every fifth cycle
+      const double target = 1.5 + 0.1 * moves;
       walk(s.motion.segments, target, v, 2.0);
       walk(s.motion.segments, target, -v, 2.0);
     }

@@ -179,7 +179,7 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
         value = sum / samples;
       }
       if (spec_.read_noise > 0.0) value += spec_.read_noise * gauss(rng_);
-      frame.grey[k] = static_cast<std::uint8_t>(std::clamp(value, 0.0, 255.0) + 0.5);
+      frame.grey[k] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0)));
     }
   }
   frame.blur_px = blur;
