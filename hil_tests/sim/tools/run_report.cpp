@@ -72,7 +72,12 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
     for (const PaperRow& row : kTableII) {
       if (std::string(row.imu) != imu) continue;
       const RunResult* r = find_run(runs, row.config, imu);
-      std::fprintf(out, "| %s | %s |", imu_name, pretty_config(row.config));
+      if (r == nullptr) {
+        std::fprintf(out, "| %s | %s: %s |", imu_name, pretty_config(row.config),
+                     pending_reason(row.config));
+      } else {
+        std::fprintf(out, "| %s | %s |", imu_name, pretty_config(row.config));
+      }
       const double paper[6] = {row.xyz, row.xy, row.x, row.y, row.z, row.yaw};
       if (r == nullptr) {
         for (int i = 0; i < 6; ++i) {
@@ -83,7 +88,7 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
           else
             std::fprintf(out, " — |");
         }
-        std::fprintf(out, " %s\n", pending_reason(row.config));
+        std::fprintf(out, "\n");
         continue;
       }
       const double ours[6] = {r->ddt.xyz, r->ddt.xy, r->ddt.x,
