@@ -57,12 +57,19 @@ RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& sce
       r.truth.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
     }
   }
-  // The estimator's world starts at the base's first pose (its own origin); express the estimate
-  // in the truth's world through the first running sample, so that eq. 11, the plots and the
-  // TUM files compare poses in one frame (DDT, ATE and RPE do not depend on it).
+  // The estimator's world starts at the base's first position and heading (its own origin);
+  // both worlds are gravity-aligned, so a yaw and a translation from the first running sample
+  // express the estimate in the truth's world (an attitude error of the estimate stays one).
+  // Eq. 11, the plots and the TUM files then compare poses in one frame; DDT, ATE and RPE do
+  // not depend on it.
   if (!r.estimate.empty()) {
-    const Quat dq =
-        (r.truth.front().orientation * r.estimate.front().orientation.conjugate()).normalized();
+    auto yaw_of = [](const Quat& q) {
+      const Mat3 R = q.toRotationMatrix();
+      return std::atan2(R(1, 0), R(0, 0));
+    };
+    const double dyaw =
+        yaw_of(r.truth.front().orientation) - yaw_of(r.estimate.front().orientation);
+    const Quat dq(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
     const Vec3 dp = r.truth.front().position - dq * r.estimate.front().position;
     for (eval::PosePoint& e : r.estimate) {
       e.position = dq * e.position + dp;
