@@ -7,8 +7,6 @@
 #include <string>
 
 namespace legato::eval {
-namespace {
-
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const std::size_t m = v.size() / 2;
@@ -22,6 +20,8 @@ double yaw_of(const Quat& q) {
   const Mat3 R = q.toRotationMatrix();
   return std::atan2(R(1, 0), R(0, 0));
 }
+
+namespace {
 
 Vec3 body_relative_translation(const PosePoint& a, const PosePoint& b) {
   return a.orientation.conjugate() * (b.position - a.position);

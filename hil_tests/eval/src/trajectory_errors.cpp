@@ -10,13 +10,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto m = static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  return v[static_cast<std::size_t>(m)];
-}
-
 double geodesic_deg(const Mat3& R) {
   // Angle of a rotation matrix: acos((tr R - 1) / 2), clamped against rounding.
   const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
@@ -58,8 +51,8 @@ PoseErrorSummary pose_errors_eq11(const std::vector<PosePoint>& est,
   }
   s.count = static_cast<int>(s.times_s.size());
   if (s.count == 0) return s;
-  s.translation_median_m = median_of(s.translation_m);
-  s.rotation_median_deg = median_of(s.rotation_deg);
+  s.translation_median_m = median(s.translation_m);
+  s.rotation_median_deg = median(s.rotation_deg);
   s.translation_max_m = *std::max_element(s.translation_m.begin(), s.translation_m.end());
   s.rotation_max_deg = *std::max_element(s.rotation_deg.begin(), s.rotation_deg.end());
   s.translation_final_m = s.translation_m.back();

@@ -119,10 +119,7 @@ DatasetSummary record_dataset(const RobotModel& model,
   SpinningLidarSpec lidar_spec;
   lidar_spec.spindle_rpm = scenario.lidar_rpm;
   lidar_spec.seed = o.seed ^ 0x6c6964ULL;
-  WorldSpec lit = scenario.world;
-  if (!scenario.onboard_light) lit.onboard_light = 0.0;
-  const World camera_world(lit);
-  StereoCamera camera(cam_spec, camera_world);
+  StereoCamera camera(cam_spec, world);
   SpinningLidar lidar(lidar_spec, world);
 
   {

@@ -45,17 +45,36 @@ void set_crawl(Scenario& s) {
   s.motion.sway_amplitude = 0.03;
 }
 
+/// A row of Table III (Experiment 2) with what the paper says of the run besides.
+struct LogRow {
+  const char* name;
+  bool crawl;
+  double duration_s;
+  double length_m;  // of the 5 m wide area
+  bool forward_and_back;
+  double rpm;
+  bool lamp;
+  bool night;
+};
+constexpr LogRow kTableIII[] = {
+    {"log1", true, 869, 20, true, 5, true, true},  // night, on-board LEDs (paper §VII-B-a)
+    {"log2", true, 675, 20, false, 5, false, false},
+    {"log3", false, 313, 20, true, 15, false, false},
+    {"log4", false, 330, 20, true, 10, true, false},
+    {"log5", false, 469, 7, true, 10, true, false},
+};
+
 /// Experiment 2: back and forth along the industrial area (or forward only), turning in place.
-Scenario industrial_log(const std::string& name, bool crawl, double duration_s, double length,
-                        bool forward_and_back, double rpm, bool light, double height,
-                        double trot_speed, bool night = false) {
+Scenario industrial_log(const LogRow& row, double height, double trot_speed) {
+  const bool crawl = row.crawl, forward_and_back = row.forward_and_back;
+  const double duration_s = row.duration_s;
   Scenario s;
-  s.name = name;
-  s.world = industrial_arena(length);
-  if (night) s.world.lighting = {{0.0, 0.05}};  // Log 1 was recorded at night (paper §VII-B-a)
-  s.duration_s = s.paper_duration_s = duration_s;
-  s.lidar_rpm = rpm;
-  s.onboard_light = light;
+  s.name = row.name;
+  s.world = industrial_arena(row.length_m);
+  if (row.night) s.world.lighting = {{0.0, 0.05}};
+  if (!row.lamp) s.world.onboard_light = 0.0;
+  s.duration_s = duration_s;
+  s.lidar_rpm = row.rpm;
   if (crawl)
     set_crawl(s);
   else
@@ -79,12 +98,12 @@ Scenario industrial_log(const std::string& name, bool crawl, double duration_s, 
     }
   }
   plan.push_back({60.0, 0.0, 0.0, 0.0});  // stand still after the plan
-  s.description = name + ": " + s.gait_name + ", " + std::to_string(static_cast<int>(duration_s)) +
-                  " s, " + std::to_string(static_cast<int>(length)) + " x 5 m, " +
-                  (forward_and_back ? "F/B" : "F") + ", laser " +
-                  std::to_string(static_cast<int>(rpm)) + " RPM, ramp" +
-                  (s.world.rock_beds.empty() ? "" : " and rock bed") + (night ? ", night" : "") +
-                  (light ? ", on-board lamp" : "");
+  s.description =
+      s.name + ": " + s.gait_name + ", " + std::to_string(static_cast<int>(duration_s)) + " s, " +
+      std::to_string(static_cast<int>(row.length_m)) + " x 5 m, " +
+      (forward_and_back ? "F/B" : "F") + ", laser " + std::to_string(static_cast<int>(row.rpm)) +
+      " RPM, ramp" + (s.world.rock_beds.empty() ? "" : " and rock bed") +
+      (row.night ? ", night" : "") + (row.lamp ? ", on-board lamp" : "");
   return s;
 }
 
@@ -101,7 +120,7 @@ bool make_scenario(const std::string& name, double standing_height, double speed
     s.name = name;
     s.world = lab_arena();
     set_trot(s, 1.6);
-    s.duration_s = s.paper_duration_s = 29.0 * 60.0;
+    s.duration_s = 29.0 * 60.0;
     s.lidar_rpm = 10.0;
     s.motion.start_position = Vec3(0.0, 0.0, standing_height);  // on the start line
     s.motion.stand_duration_s = 3.0;
@@ -121,26 +140,11 @@ bool make_scenario(const std::string& name, double standing_height, double speed
     out = s;
     return true;
   }
-  if (name == "log1") {
-    // At night with the on-board LED lights (paper §VII-B-a).
-    out = industrial_log(name, true, 869, 20, true, 5, true, standing_height, trot_speed, true);
-    return true;
-  }
-  if (name == "log2") {
-    out = industrial_log(name, true, 675, 20, false, 5, false, standing_height, trot_speed);
-    return true;
-  }
-  if (name == "log3") {
-    out = industrial_log(name, false, 313, 20, true, 15, false, standing_height, trot_speed);
-    return true;
-  }
-  if (name == "log4") {
-    out = industrial_log(name, false, 330, 20, true, 10, true, standing_height, trot_speed);
-    return true;
-  }
-  if (name == "log5") {
-    out = industrial_log(name, false, 469, 7, true, 10, true, standing_height, trot_speed);
-    return true;
+  for (const LogRow& row : kTableIII) {
+    if (name == row.name) {
+      out = industrial_log(row, standing_height, trot_speed);
+      return true;
+    }
   }
   if (name == "stand-walk") {
     Scenario s;

@@ -63,12 +63,8 @@ RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& sce
   // Eq. 11, the plots and the TUM files then compare poses in one frame; DDT, ATE and RPE do
   // not depend on it.
   if (!r.estimate.empty()) {
-    auto yaw_of = [](const Quat& q) {
-      const Mat3 R = q.toRotationMatrix();
-      return std::atan2(R(1, 0), R(0, 0));
-    };
     const double dyaw =
-        yaw_of(r.truth.front().orientation) - yaw_of(r.estimate.front().orientation);
+        eval::yaw_of(r.truth.front().orientation) - eval::yaw_of(r.estimate.front().orientation);
     const Quat dq(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
     const Vec3 dp = r.truth.front().position - dq * r.estimate.front().position;
     for (eval::PosePoint& e : r.estimate) {

@@ -38,6 +38,11 @@ DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
                                       const std::vector<PosePoint>& truth,
                                       const DdtOptions& options = {});
 
+/// Heading of an orientation (world <- base): the angle of the base's x axis about world z, rad.
+double yaw_of(const Quat& q);
+/// Median of `values`: the middle one, or the mean of the two middle ones; 0 when empty.
+double median(std::vector<double> values);
+
 /// Writes a trajectory in the TUM format (timestamp tx ty tz qx qy qz qw; seconds), which evo and
 /// similar tools read. Throws std::runtime_error when the file cannot be written.
 void write_tum(const std::vector<PosePoint>& trajectory, const std::string& path);

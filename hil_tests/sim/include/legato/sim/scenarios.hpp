@@ -23,10 +23,7 @@ struct Scenario {
   BaseMotionSpec motion;  // motion.world is left null: point it at the World built from `world`
   GaitSpec gait;
   double duration_s = 0.0;  // full length of the run
-  double lidar_rpm = 10.0;
-  bool onboard_light = false;
-  // Paper figures for this run (Table III), for reports.
-  double paper_duration_s = 0.0;
+  double lidar_rpm = 10.0;  // the robot's lamp is world.onboard_light (0: off)
 };
 
 /// Names of all scenarios, in the paper's order.
