@@ -13,6 +13,8 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(LEGATO_BUILD_TESTS "Build the tests" ON)
 option(LEGATO_BUILD_BENCH "Build legato-bench (Google Benchmark)" ON)
+option(LEGATO_BUILD_PERCEPTION
+       "Build the perception computer's programs (VO with OpenCV; legato-perception)" ON)
 set(LEGATO_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
 set(LEGATO_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder holding paper.txt and data/ (real third-party data for tests labelled realdata)")

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "legato/sim/camera_rig.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/spinning_lidar.hpp"
 #include "legato/sim/world.hpp"
@@ -108,13 +109,8 @@ DatasetSummary record_dataset(const RobotModel& model,
   const long n = std::lround(duration * s.rate_hz);
 
   std::filesystem::create_directories(dir);
-  StereoCameraSpec cam_spec;
-  cam_spec.width = o.camera_width;
-  cam_spec.height = o.camera_height;
-  cam_spec.cx = 0.5 * (o.camera_width - 1);
-  cam_spec.cy = 0.5 * (o.camera_height - 1);
-  cam_spec.fx = cam_spec.fy = 580.0 * o.camera_width / 1024.0;
-  cam_spec.rate_hz = o.camera_rate_hz;
+  StereoCameraSpec cam_spec =
+      camera_spec_for_size(o.camera_width, o.camera_height, o.camera_rate_hz);
   cam_spec.seed = o.seed ^ 0x63616dULL;
   SpinningLidarSpec lidar_spec;
   lidar_spec.spindle_rpm = scenario.lidar_rpm;
@@ -252,15 +248,7 @@ DatasetSummary record_dataset(const RobotModel& model,
     ++sum.imu_samples;
     if (o.camera && k == camera_tick(sum.camera_frames)) {
       const auto r0 = Clock::now();
-      const Mat3 R_wb = gt.orientation.toRotationMatrix();
-      const Mat3 R_wc = R_wb * cam_spec.R_base_cam;
-      const Vec3 p_wc = gt.position + R_wb * cam_spec.t_base_cam;
-      // The trunk's rotation, and its vibration after touchdowns, blur the image.
-      const Vec3 w_base = gt.angular_velocity_base + model.R_base_imu * sim.vibration_rate();
-      const Vec3 w_cam = cam_spec.R_base_cam.transpose() * w_base;
-      camera.render(R_wc, p_wc, w_cam, t, frame);
-      frame.capture_time_ns = gt.time_ns;
-      frame.arrival_time_ns = gt.time_ns + std::llround(cam_spec.latency_s * 1e9);
+      render_at_sample(camera, sim, model, gt, t, frame);
       char name[32];
       std::snprintf(name, sizeof name, "%06ld.pgm", sum.camera_frames);
       write_pgm8(dir + "/camera/grey/" + name, frame.width, frame.height, frame.grey);

@@ -1,0 +1,32 @@
+#pragma once
+// Camera motion from the inlier matches: absolute orientation of the 3D-3D pairs (Horn /
+// Umeyama), then Gauss-Newton on the reprojection error both ways (key points into the current
+// image, current points into the key image), an outlier pass, a second refinement, and the
+// covariance from the Gauss-Newton information.
+#include <Eigen/Core>
+#include <vector>
+
+#include "legato/vo/pinhole_camera.hpp"
+#include "legato/vo/se3.hpp"
+#include "legato/vo/vo_params.hpp"
+
+namespace legato::vo {
+
+struct Correspondence {
+  Eigen::Vector3d p_ref, p_cur;    // camera-frame points of the key and the current frame
+  Eigen::Vector2d uv_ref, uv_cur;  // level-0 pixels
+  int level = 0;                   // pyramid level of the match (its pixel noise is 2^level)
+  double depth_sigma_rel = 0.0;    // relative depth sigma of the key point
+};
+
+struct MotionEstimate {
+  bool ok = false;
+  UncertainPose T_ref_cur;  // pose of the current camera in the key camera, with covariance
+  int inliers = 0;          // after the outlier pass
+  double mean_reprojection_px = 0.0;
+};
+
+MotionEstimate estimate_motion(const std::vector<Correspondence>& in, const PinholeCamera& camera,
+                               const VoParams& params);
+
+}  // namespace legato::vo

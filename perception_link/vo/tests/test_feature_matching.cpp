@@ -1,0 +1,135 @@
+// The front end and the tracker on synthetic images: a textured plane seen by a camera that
+// moves sideways, so that the image shifts by a known sub-pixel amount; and refused input.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <random>
+
+#include "legato/vo/feature_matcher.hpp"
+#include "legato/vo/visual_odometry.hpp"
+
+namespace legato::vo {
+namespace {
+
+constexpr double kDepth = 3.0;
+const PinholeCamera kCam{512, 512, 290.0, 290.0, 255.5, 255.5};
+
+cv::Mat texture(std::uint64_t seed) {
+  cv::Mat noise(600, 600, CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+  cv::GaussianBlur(noise, noise, cv::Size(0, 0), 2.0);
+  cv::normalize(noise, noise, 30, 220, cv::NORM_MINMAX);
+  return noise;
+}
+
+/// The texture seen shifted by (dx, dy) px (bilinear), 512 x 512.
+cv::Mat view(const cv::Mat& tex, double dx, double dy) {
+  cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 40 + dx, 0, 1, 40 + dy);
+  cv::Mat out;
+  cv::warpAffine(tex, out, m, cv::Size(512, 512), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
+  cv::Mat grey;
+  out.convertTo(grey, CV_8U);
+  return grey;
+}
+
+cv::Mat flat_depth() { return cv::Mat(512, 512, CV_32F, cv::Scalar(kDepth)); }
+
+TEST(FeatureMatching, MatchesAShiftedImageToSubPixel) {
+  const cv::Mat tex = texture(4);
+  VoParams p;
+  p.depth_noise_k = 0.0;
+  FeatureDetector det(kCam, p);
+  FrameFeatures a, b;
+  det.detect(view(tex, 0, 0), flat_depth(), a);
+  det.detect(view(tex, 3.3, -1.6), flat_depth(), b);  // content moves by (-3.3, +1.6)
+  ASSERT_GT(a.features.size(), 200U);
+  std::vector<FeatureMatch> m;
+  match_features(a, b, kCam, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 24.0,
+                 p.max_patch_sad, m);
+  ASSERT_GT(m.size(), a.features.size() / 2);
+  std::vector<double> ex, ey;
+  for (const FeatureMatch& x : m) {
+    const Eigen::Vector2d d = x.uv_cur - a.features[static_cast<std::size_t>(x.ref)].uv;
+    ex.push_back(std::abs(d.x() + 3.3));
+    ey.push_back(std::abs(d.y() - 1.6));
+  }
+  std::nth_element(ex.begin(), ex.begin() + static_cast<long>(ex.size() / 2), ex.end());
+  std::nth_element(ey.begin(), ey.begin() + static_cast<long>(ey.size() / 2), ey.end());
+  EXPECT_LT(ex[ex.size() / 2], 0.3);
+  EXPECT_LT(ey[ey.size() / 2], 0.3);
+}
+
+TEST(VisualOdometry, TracksASidewaysMotion) {
+  const cv::Mat tex = texture(9);
+  VoParams p;
+  p.depth_noise_k = 0.0;
+  p.window_s = 0.15;
+  VisualOdometry vo(kCam, CameraMounting{}, p);
+  std::optional<VoMeasurement> m;
+  EXPECT_EQ(vo.process(100'000'000, view(tex, 0, 0), flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kStarted);
+  // Content moves left by 4 px: the camera moved right by 4 z / f.
+  const FrameReport r = vo.process(200'000'000, view(tex, 4.0, 0.0), flat_depth(), nullptr, m);
+  ASSERT_EQ(r.outcome, FrameOutcome::kTracked) << outcome_name(r.outcome);
+  EXPECT_GT(r.inliers, 100);
+  const double expected = 4.0 * kDepth / kCam.fx;
+  EXPECT_NEAR(vo.odometry_pose().t.x(), expected, 0.01 * expected + 0.002);
+  EXPECT_NEAR(vo.odometry_pose().t.y(), 0.0, 0.003);
+  EXPECT_NEAR(vo.odometry_pose().t.z(), 0.0, 0.01);
+  ASSERT_FALSE(m.has_value());  // 0.1 s < window
+  const FrameReport r3 = vo.process(300'000'000, view(tex, 8.0, 0.0), flat_depth(), nullptr, m);
+  ASSERT_EQ(r3.outcome, FrameOutcome::kTracked);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->t_start_ns, 100'000'000);
+  EXPECT_EQ(m->t_end_ns, 300'000'000);
+  EXPECT_NEAR(m->translation.x(), 2 * expected, 0.02 * expected + 0.003);
+  EXPECT_EQ(vo.counters().measurements, 1U);
+}
+
+TEST(VisualOdometry, RefusesBadInputAndKeepsTracking) {
+  const cv::Mat tex = texture(2);
+  VisualOdometry vo(kCam, CameraMounting{}, VoParams{});
+  std::optional<VoMeasurement> m;
+  ASSERT_EQ(vo.process(1'000'000, view(tex, 0, 0), flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kStarted);
+  const cv::Mat small(100, 100, CV_8U, cv::Scalar(100));
+  EXPECT_EQ(vo.process(2'000'000, small, flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kBadInput);
+  EXPECT_EQ(vo.process(3'000'000, view(tex, 1, 0), cv::Mat(), nullptr, m).outcome,
+            FrameOutcome::kBadInput);
+  cv::Mat depth16(512, 512, CV_16U, cv::Scalar(3000));
+  EXPECT_EQ(vo.process(4'000'000, view(tex, 1, 0), depth16, nullptr, m).outcome,
+            FrameOutcome::kBadInput);
+  EXPECT_EQ(vo.process(1'000'000, view(tex, 1, 0), flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kBadInput);  // not after the key frame
+  EXPECT_TRUE(vo.tracking());
+  EXPECT_EQ(vo.process(5'000'000, view(tex, 1, 0), flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kTracked);
+  EXPECT_EQ(vo.counters().outcomes[static_cast<std::size_t>(FrameOutcome::kBadInput)], 4U);
+}
+
+TEST(VisualOdometry, DarkAndDepthlessFramesFailAndReset) {
+  const cv::Mat tex = texture(6);
+  VisualOdometry vo(kCam, CameraMounting{}, VoParams{});
+  std::optional<VoMeasurement> m;
+  ASSERT_EQ(vo.process(1'000'000, view(tex, 0, 0), flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kStarted);
+  cv::Mat dark;
+  view(tex, 1, 0).convertTo(dark, CV_8U, 0.08);
+  EXPECT_EQ(vo.process(2'000'000, dark, flat_depth(), nullptr, m).outcome, FrameOutcome::kDark);
+  EXPECT_FALSE(vo.tracking());
+  EXPECT_EQ(
+      vo.process(3'000'000, view(tex, 1, 0), cv::Mat::zeros(512, 512, CV_32F), nullptr, m).outcome,
+      FrameOutcome::kNoDepth);
+  cv::Mat blurred;
+  cv::GaussianBlur(view(tex, 1, 0), blurred, cv::Size(0, 0), 6.0);
+  EXPECT_EQ(vo.process(4'000'000, blurred, flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kBlurred);
+  EXPECT_EQ(vo.process(5'000'000, view(tex, 1, 0), flat_depth(), nullptr, m).outcome,
+            FrameOutcome::kStarted);
+  EXPECT_EQ(vo.counters().resets, 1U);
+}
+
+}  // namespace
+}  // namespace legato::vo
