@@ -6,7 +6,7 @@ file(GLOB LEGATO_VO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 add_library(legato_vo STATIC ${LEGATO_VO_SOURCES})
 target_include_directories(legato_vo PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(legato_vo SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(legato_vo PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE legato_options)
+target_link_libraries(legato_vo PUBLIC Eigen3::Eigen ${OpenCV_LIBS} PRIVATE yaml-cpp legato_options)
 
 if(LEGATO_BUILD_TESTS)
   foreach(t se3 inlier_clique motion_estimator feature_matching)
@@ -18,4 +18,10 @@ if(LEGATO_BUILD_TESTS)
   # The simulated robot of Experiment 1 through the VO (renders ~900 frames): release only.
   legato_add_test(NAME vo_simulated_test SOURCES tests/test_vo_simulated.cpp
                   LIBS legato_vo legato_sim legato_config LABELS sim)
+endif()
+
+if(LEGATO_BUILD_TESTS)
+  # KITTI and EuRoC stereo from ../shared/data (skips when absent).
+  legato_add_test(NAME vo_realdata_test SOURCES tests/test_vo_realdata.cpp LIBS legato_vo
+                  LABELS realdata)
 endif()

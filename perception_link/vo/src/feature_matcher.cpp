@@ -14,10 +14,12 @@ struct LevelGrid {
   std::vector<std::vector<int>> cells;
 };
 
-double parabola_offset(int minus, int centre, int plus) {
-  const double denom = static_cast<double>(minus) - 2.0 * centre + plus;
-  if (denom <= 0.0) return 0.0;
-  return std::clamp(0.5 * (minus - plus) / denom, -0.5, 0.5);
+double subpixel_offset(int minus, int centre, int plus) {
+  // The SAD grows linearly away from its minimum: fit a symmetric V (equiangular line fitting),
+  // which does not lock to whole pixels as a parabola through an L1 cost does.
+  const double rise = static_cast<double>(std::max(minus, plus) - centre);
+  if (rise <= 0.0) return 0.0;
+  return std::clamp(0.5 * (minus - plus) / rise, -0.5, 0.5);
 }
 
 }  // namespace
@@ -52,8 +54,8 @@ void match_features(const FrameFeatures& ref, const FrameFeatures& cur, const Pi
     if (x.z() < 0.05) continue;
     const Eigen::Vector2d uv = camera.project(x);
     const double s = 1.0 / (1 << fr.level);
-    const double px = (uv.x() + 0.5) * s - 0.5;
-    const double py = (uv.y() + 0.5) * s - 0.5;
+    const double px = uv.x() * s;  // cv::pyrDown: pixel x of a level is 2x below it
+    const double py = uv.y() * s;
     const LevelGrid& g = grids[static_cast<std::size_t>(fr.level)];
     const double rad = std::max(3.0, radius_px * s);
     const int c0 = static_cast<int>(std::floor((px - rad) / g.cell));
@@ -95,12 +97,12 @@ void match_features(const FrameFeatures& ref, const FrameFeatures& cur, const Pi
       sad_at[k] = patch_sad(fr.patch, shifted);
     }
     const double s = static_cast<double>(1 << fc.level);
-    const double sx = fc.x + parabola_offset(sad_at[0], centre, sad_at[1]);
-    const double sy = fc.y + parabola_offset(sad_at[2], centre, sad_at[3]);
+    const double sx = fc.x + subpixel_offset(sad_at[0], centre, sad_at[1]);
+    const double sy = fc.y + subpixel_offset(sad_at[2], centre, sad_at[3]);
     FeatureMatch m;
     m.ref = r;
     m.cur = c;
-    m.uv_cur = Eigen::Vector2d((sx + 0.5) * s - 0.5, (sy + 0.5) * s - 0.5);
+    m.uv_cur = Eigen::Vector2d(sx * s, sy * s);
     m.sad = centre;
     out.push_back(m);
   }

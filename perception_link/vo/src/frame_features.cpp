@@ -103,7 +103,8 @@ void FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& depth, FrameFea
         f.level = l;
         f.x = static_cast<int>(std::lround(k.pt.x));
         f.y = static_cast<int>(std::lround(k.pt.y));
-        f.uv = Eigen::Vector2d((f.x + 0.5) * scale - 0.5, (f.y + 0.5) * scale - 0.5);
+        // cv::pyrDown centres pixel x of level l + 1 on pixel 2x of level l.
+        f.uv = Eigen::Vector2d(f.x * scale, f.y * scale);
         double z = 0.0, sigma = 0.0;
         if (!depth_at(depth, f.uv, z, sigma)) continue;
         f.point = camera_.back_project(f.uv.x(), f.uv.y(), z);

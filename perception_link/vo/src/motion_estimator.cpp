@@ -11,6 +11,7 @@ namespace {
 
 using Mat26 = Eigen::Matrix<double, 2, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
+constexpr double kPixelSigma = 0.5;  // level-0 pixels: the scale the weights are written in
 
 Eigen::Matrix<double, 2, 3> projection_jacobian(const PinholeCamera& c, const Eigen::Vector3d& x) {
   const double iz = 1.0 / x.z();
@@ -22,6 +23,9 @@ Eigen::Matrix<double, 2, 3> projection_jacobian(const PinholeCamera& c, const Ei
 struct Residuals {
   Eigen::Vector2d a, b;  // key point into the current image, current point into the key image
   Mat26 ja, jb;
+  // Image motion per metre of depth error of the projected point (along its ray): the depth
+  // noise enters each residual's covariance as sigma_z^2 g g^T.
+  Eigen::Vector2d ga, gb;
   bool valid = false;
 };
 
@@ -36,8 +40,12 @@ Residuals residuals(const Correspondence& m, const PinholeCamera& cam, const Eig
   Eigen::Matrix<double, 3, 6> da, db;
   da << -Eigen::Matrix3d::Identity(), skew(xa);
   db << R, -R * skew(m.p_cur);
-  r.ja = projection_jacobian(cam, xa) * da;
-  r.jb = projection_jacobian(cam, xb) * db;
+  const Eigen::Matrix<double, 2, 3> pa = projection_jacobian(cam, xa);
+  const Eigen::Matrix<double, 2, 3> pb = projection_jacobian(cam, xb);
+  r.ja = pa * da;
+  r.jb = pb * db;
+  r.ga = pa * (R.transpose() * (m.p_ref / m.p_ref.z()));
+  r.gb = pb * (R * (m.p_cur / m.p_cur.z()));
   r.valid = true;
   return r;
 }
@@ -48,7 +56,7 @@ Eigen::Matrix<double, 6, 6> refine(const std::vector<Correspondence>& in,
                                    int iterations, Eigen::Matrix3d& R, Eigen::Vector3d& t,
                                    double& weighted_sq, int& used) {
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-  constexpr double kHuber = 1.5;  // px at the match's level
+  constexpr double kHuber = 3.0;  // whitened residual (1.5 px at level 0 without depth noise)
   for (int it = 0; it <= iterations; ++it) {
     H.setZero();
     Vec6 g = Vec6::Zero();
@@ -58,15 +66,22 @@ Eigen::Matrix<double, 6, 6> refine(const std::vector<Correspondence>& in,
       const Correspondence& m = in[static_cast<std::size_t>(i)];
       const Residuals r = residuals(m, cam, R, t);
       if (!r.valid) continue;
-      const double level_w = 1.0 / static_cast<double>(1 << (2 * m.level));
+      // Each residual's covariance in units of the level-0 pixel variance: the level's pixel
+      // noise (2^level) plus the depth noise of the projected point carried into the image.
+      const double level_var = static_cast<double>(1 << (2 * m.level));
       for (int side = 0; side < 2; ++side) {
         const Eigen::Vector2d& e = side == 0 ? r.a : r.b;
         const Mat26& j = side == 0 ? r.ja : r.jb;
-        const double norm = e.norm() * std::sqrt(level_w);
-        const double w = level_w * (norm <= kHuber ? 1.0 : kHuber / norm);
-        H += w * j.transpose() * j;
-        g += w * j.transpose() * e;
-        weighted_sq += level_w * e.squaredNorm();
+        const Eigen::Vector2d& gz = side == 0 ? r.ga : r.gb;
+        const double sz = (side == 0 ? m.sigma_z_ref : m.sigma_z_cur) / kPixelSigma;
+        const Eigen::Matrix2d info =
+            (level_var * Eigen::Matrix2d::Identity() + sz * sz * gz * gz.transpose()).inverse();
+        const double maha2 = e.dot(info * e) / (kPixelSigma * kPixelSigma);  // whitened
+        const double norm = std::sqrt(maha2);
+        const double w = norm <= kHuber ? 1.0 : kHuber / norm;
+        H += w * j.transpose() * info * j;
+        g += w * j.transpose() * info * e;
+        weighted_sq += maha2;
       }
       ++used;
     }
@@ -110,13 +125,17 @@ MotionEstimate estimate_motion(const std::vector<Correspondence>& in, const Pinh
   double wsq = 0.0;
   int used = 0;
   refine(in, use, camera, params.refine_iterations, R, t, wsq, used);
-  // Outlier pass: both reprojections within the threshold (scaled to the match's level).
+  // Outlier pass: both reprojections within the threshold (scaled to the match's level, and
+  // widened by three sigma of the point's depth noise carried into the image).
   std::vector<int> kept;
   for (int i : use) {
     const Correspondence& m = in[static_cast<std::size_t>(i)];
     const Residuals r = residuals(m, camera, R, t);
+    if (!r.valid) continue;
     const double lim = params.outlier_reprojection_px * static_cast<double>(1 << m.level);
-    if (r.valid && r.a.norm() <= lim && r.b.norm() <= lim) kept.push_back(i);
+    const double lim_a = std::hypot(lim, 3.0 * m.sigma_z_ref * r.ga.norm());
+    const double lim_b = std::hypot(lim, 3.0 * m.sigma_z_cur * r.gb.norm());
+    if (r.a.norm() <= lim_a && r.b.norm() <= lim_b) kept.push_back(i);
   }
   if (static_cast<int>(kept.size()) < 3) return out;
   const Eigen::Matrix<double, 6, 6> H =
@@ -131,12 +150,14 @@ MotionEstimate estimate_motion(const std::vector<Correspondence>& in, const Pinh
   }
   out.inliers = used;
   out.mean_reprojection_px = sum_err / used;
-  // Covariance: the weighted scatter (2 residuals of 2 rows each per match, 6 unknowns),
-  // floored, times the inverse information; plus the scale uncertainty of the depth along t.
+  // Covariance: the inverse information in units of kPixelSigma^2, scaled by the scatter of the
+  // whitened residuals (2 residuals of 2 rows per match, 6 unknowns), floored at min_pixel_sigma;
+  // plus the scale uncertainty of the depth along t.
   const double dof = std::max(1.0, 4.0 * used - 6.0);
-  const double sigma2 = std::max(wsq / dof, params.min_pixel_sigma * params.min_pixel_sigma);
+  const double floor_ratio = params.min_pixel_sigma / kPixelSigma;
+  const double scatter = std::max(wsq / dof, floor_ratio * floor_ratio);
   Eigen::Matrix<double, 6, 6> cov =
-      sigma2 * H.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+      scatter * kPixelSigma * kPixelSigma * H.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
   const double scale_sigma = (sum_rel / static_cast<double>(kept.size())) / std::sqrt(used);
   const Eigen::Vector3d t_cur = R.transpose() * t;  // rho is in the current camera frame
   cov.block<3, 3>(0, 0) += scale_sigma * scale_sigma * t_cur * t_cur.transpose();

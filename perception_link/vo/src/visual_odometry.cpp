@@ -44,6 +44,7 @@ FrameReport VisualOdometry::fail(FrameReport r) {
   if (have_key_) ++counters_.resets;
   have_key_ = false;
   have_last_ = false;
+  have_prev_ = false;
   ++counters_.outcomes[static_cast<std::size_t>(r.outcome)];
   return r;
 }
@@ -135,55 +136,21 @@ FrameReport VisualOdometry::process(std::int64_t capture_ns, const cv::Mat& grey
     window_max_reprojection_ = 0.0;
     window_image_prior_ = false;
     have_last_ = false;
+    have_prev_ = false;
     r.outcome = FrameOutcome::kStarted;
     ++counters_.outcomes[static_cast<std::size_t>(r.outcome)];
     return r;
   }
 
-  Eigen::Matrix3d R_prior;
-  Eigen::Vector3d t_prior;
-  double radius = 0.0;
-  predict(capture_ns, prior, R_prior, t_prior, radius, r.used_image_rotation_prior);
-  match_features(key_, cur_, camera_, R_prior, t_prior, radius, params_.max_patch_sad, matches_);
-  r.matches = static_cast<int>(matches_.size());
-  std::vector<CliqueInput> clique_in;
-  clique_in.reserve(matches_.size());
-  for (const FeatureMatch& m : matches_) {
-    const Feature& a = key_.features[static_cast<std::size_t>(m.ref)];
-    const Feature& b = cur_.features[static_cast<std::size_t>(m.cur)];
-    clique_in.push_back({a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)});
+  MotionEstimate e = track_against_key(capture_ns, prior, r);
+  if (r.outcome != FrameOutcome::kTracked && have_prev_) {
+    // FOVIS: when the key frame no longer tracks, the last tracked frame becomes the key and the
+    // frame is tried once more against it.
+    promote_previous_to_key();
+    r = FrameReport{r.outcome, r.features, 0, 0, 0.0, true, false, r.quality};
+    e = track_against_key(capture_ns, prior, r);
   }
-  const std::vector<int> clique = maximal_consistent_clique(clique_in, params_.clique_tolerance_m);
-  if (static_cast<int>(clique.size()) < params_.min_inliers) {
-    r.inliers = static_cast<int>(clique.size());
-    r.outcome = FrameOutcome::kTooFewInliers;
-    return fail(r);
-  }
-  corr_.clear();
-  for (int i : clique) {
-    const FeatureMatch& m = matches_[static_cast<std::size_t>(i)];
-    const Feature& a = key_.features[static_cast<std::size_t>(m.ref)];
-    const Feature& b = cur_.features[static_cast<std::size_t>(m.cur)];
-    Correspondence c;
-    c.p_ref = a.point;
-    c.p_cur = camera_.back_project(m.uv_cur.x(), m.uv_cur.y(), b.point.z());
-    c.uv_ref = a.uv;
-    c.uv_cur = m.uv_cur;
-    c.level = a.level;
-    c.depth_sigma_rel = a.depth_sigma / a.point.z();
-    corr_.push_back(c);
-  }
-  const MotionEstimate e = estimate_motion(corr_, camera_, params_);
-  r.inliers = e.inliers;
-  r.reprojection_px = e.mean_reprojection_px;
-  if (!e.ok || e.inliers < params_.min_inliers) {
-    r.outcome = FrameOutcome::kTooFewInliers;
-    return fail(r);
-  }
-  if (e.mean_reprojection_px > params_.max_mean_reprojection_px) {
-    r.outcome = FrameOutcome::kHighReprojection;
-    return fail(r);
-  }
+  if (r.outcome != FrameOutcome::kTracked) return fail(r);
 
   // Tracked. Velocity for the next prior (frame to frame, in the camera frame).
   const UncertainPose& key_cur = e.T_ref_cur;
@@ -224,17 +191,83 @@ FrameReport VisualOdometry::process(std::int64_t capture_ns, const cv::Mat& grey
   if (new_key) {
     odom_key_ = odom_cam_;
     start_key(capture_ns, prior);
-    have_last_ = true;
+    have_prev_ = false;
     key_last_ = UncertainPose{};
     r.keyframe_changed = true;
   } else {
-    have_last_ = true;
+    std::swap(prev_, cur_);
+    prev_prior_ = prior != nullptr ? std::optional<BasePosePrior>(*prior) : std::nullopt;
+    have_prev_ = true;
     key_last_ = key_cur;
   }
+  have_last_ = true;
   last_ns_ = capture_ns;
   r.outcome = FrameOutcome::kTracked;
   ++counters_.outcomes[static_cast<std::size_t>(r.outcome)];
   return r;
+}
+
+MotionEstimate VisualOdometry::track_against_key(std::int64_t capture_ns,
+                                                 const BasePosePrior* prior, FrameReport& r) {
+  Eigen::Matrix3d R_prior;
+  Eigen::Vector3d t_prior;
+  double radius = 0.0;
+  predict(capture_ns, prior, R_prior, t_prior, radius, r.used_image_rotation_prior);
+  match_features(key_, cur_, camera_, R_prior, t_prior, radius, params_.max_patch_sad, matches_);
+  r.matches = static_cast<int>(matches_.size());
+  std::vector<CliqueInput> clique_in;
+  clique_in.reserve(matches_.size());
+  for (const FeatureMatch& m : matches_) {
+    const Feature& a = key_.features[static_cast<std::size_t>(m.ref)];
+    const Feature& b = cur_.features[static_cast<std::size_t>(m.cur)];
+    clique_in.push_back({a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)});
+  }
+  const std::vector<int> clique = maximal_consistent_clique(clique_in, params_.clique_tolerance_m);
+  if (static_cast<int>(clique.size()) < params_.min_inliers) {
+    r.inliers = static_cast<int>(clique.size());
+    r.outcome = FrameOutcome::kTooFewInliers;
+    return {};
+  }
+  corr_.clear();
+  for (int i : clique) {
+    const FeatureMatch& m = matches_[static_cast<std::size_t>(i)];
+    const Feature& a = key_.features[static_cast<std::size_t>(m.ref)];
+    const Feature& b = cur_.features[static_cast<std::size_t>(m.cur)];
+    Correspondence c;
+    c.p_ref = a.point;
+    c.p_cur = camera_.back_project(m.uv_cur.x(), m.uv_cur.y(), b.point.z());
+    c.uv_ref = a.uv;
+    c.uv_cur = m.uv_cur;
+    c.level = a.level;
+    c.depth_sigma_rel = a.depth_sigma / a.point.z();
+    c.sigma_z_ref = a.depth_sigma;
+    c.sigma_z_cur = b.depth_sigma;
+    corr_.push_back(c);
+  }
+  MotionEstimate e = estimate_motion(corr_, camera_, params_);
+  r.inliers = e.inliers;
+  r.reprojection_px = e.mean_reprojection_px;
+  if (!e.ok || e.inliers < params_.min_inliers) {
+    r.outcome = FrameOutcome::kTooFewInliers;
+  } else if (e.mean_reprojection_px > params_.max_mean_reprojection_px) {
+    r.outcome = FrameOutcome::kHighReprojection;
+  } else {
+    r.outcome = FrameOutcome::kTracked;
+  }
+  return e;
+}
+
+void VisualOdometry::promote_previous_to_key() {
+  // The previous frame's pose in the key is key_last_: the odometry, the window's start-to-key
+  // transform and the constant-velocity reference move onto it.
+  odom_key_ = compose(odom_key_, key_last_);
+  start_key_ = compose(start_key_, key_last_);
+  std::swap(key_, prev_);
+  key_ns_ = last_ns_;
+  key_prior_ = prev_prior_;
+  key_last_ = UncertainPose{};
+  have_prev_ = false;
+  ++counters_.keyframes;
 }
 
 VoMeasurement VisualOdometry::to_measurement(const UncertainPose& T_cam,

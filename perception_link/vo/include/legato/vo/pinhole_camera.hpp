@@ -15,8 +15,6 @@ struct PinholeCamera {
   [[nodiscard]] Eigen::Vector3d back_project(double u, double v, double z) const {
     return {(u - cx) / fx * z, (v - cy) / fy * z, z};
   }
-  /// The same camera seen at pyramid level l (each level halves the image).
-  [[nodiscard]] PinholeCamera at_level(int l) const;
   [[nodiscard]] bool valid() const { return width > 0 && height > 0 && fx > 0.0 && fy > 0.0; }
 };
 

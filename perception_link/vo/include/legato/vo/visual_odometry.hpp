@@ -102,18 +102,22 @@ class VisualOdometry {
   void start_key(std::int64_t capture_ns, const BasePosePrior* prior);
   void predict(std::int64_t capture_ns, const BasePosePrior* prior, Eigen::Matrix3d& R,
                Eigen::Vector3d& t, double& radius, bool& image_prior);
+  MotionEstimate track_against_key(std::int64_t capture_ns, const BasePosePrior* prior,
+                                   FrameReport& r);
+  void promote_previous_to_key();
   VoMeasurement to_measurement(const UncertainPose& T_cam, std::int64_t t_end_ns) const;
 
   PinholeCamera camera_;
   CameraMounting mounting_;
   VoParams params_;
   FeatureDetector detector_;
-  FrameFeatures key_, cur_;
+  FrameFeatures key_, prev_, cur_;  // the key, the last tracked frame, this frame
   std::vector<FeatureMatch> matches_;
   std::vector<Correspondence> corr_;
   bool have_key_ = false;
   std::int64_t key_ns_ = 0;
-  std::optional<BasePosePrior> key_prior_;
+  std::optional<BasePosePrior> key_prior_, prev_prior_;
+  bool have_prev_ = false;  // prev_ is a tracked frame other than the key
   UncertainPose odom_key_, odom_cam_;
   // Constant-velocity prior: the last tracked frame's pose in the key and its time.
   bool have_last_ = false;

@@ -5,7 +5,7 @@ namespace legato::vo {
 struct VoParams {
   // Front end (FOVIS-style): FAST on a 3-level pyramid, bucketed over a grid.
   int pyramid_levels = 3;
-  int target_features = 600;  // per frame over all levels; the FAST threshold adapts toward it
+  int target_features = 1500;  // per frame over all levels; the FAST threshold adapts toward it
   int fast_threshold_initial = 20;
   int fast_threshold_min = 5;
   int fast_threshold_max = 80;

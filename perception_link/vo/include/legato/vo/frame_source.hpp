@@ -1,0 +1,63 @@
+#pragma once
+// Recorded image sequences for legato-perception and the tests: a grey image and a depth image
+// with capture times, from one of four folder layouts (docs/visual_odometry.md):
+//   legato  `legato-sim record` (docs/dataset.md): camera/frames.csv, grey and 16-bit depth PGMs
+//   euroc   EuRoC MAV: mav0/cam0, mav0/cam1 with sensor.yaml; depth by StereoSGBM
+//   kitti   KITTI odometry: calib.txt, image_l/, image_r/ (rectified); depth by StereoSGBM
+//   tum     TUM RGB-D: rgb.txt, depth.txt (16-bit PNG, 5000 per metre), intrinsics.txt or the
+//           freiburg1/2/3 calibration named by the folder
+// A frame that cannot be read (missing or corrupt file, wrong size) is skipped with a message;
+// the sequence goes on.
+#include <cstdint>
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <string>
+
+#include "legato/vo/pinhole_camera.hpp"
+#include "legato/vo/visual_odometry.hpp"
+
+namespace legato::vo {
+
+struct SourceFrame {
+  std::int64_t capture_ns = 0;
+  std::string name;  // the file it came from, for messages
+  cv::Mat grey;      // CV_8UC1
+  cv::Mat depth;     // CV_32FC1, metres, 0 = none
+};
+
+struct SourceInfo {
+  std::string layout;  // legato, euroc, kitti, tum
+  PinholeCamera camera;
+  CameraMounting mounting;     // the camera (rectified, for stereo) in the base/body frame
+  double depth_noise_k = 0.0;  // sigma_z = k z^2 of one depth pixel
+  double max_depth_m = 15.0;   // beyond this the depth is too coarse to use
+  std::size_t frames = 0;
+};
+
+enum class ReadResult : std::uint8_t { kFrame, kSkipped, kEnd };
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  [[nodiscard]] const SourceInfo& info() const { return info_; }
+  /// The next frame; kSkipped with `error` set when that frame could not be used.
+  virtual ReadResult next(SourceFrame& out, std::string& error) = 0;
+
+ protected:
+  SourceInfo info_;
+};
+
+/// Opens the sequence in `dir`, recognising its layout (or taking `layout` when not empty).
+/// Returns null with `error` set when the folder is not a readable sequence.
+std::unique_ptr<FrameSource> open_frame_source(const std::string& dir, const std::string& layout,
+                                               std::string& error);
+
+std::unique_ptr<FrameSource> open_legato_source(const std::string& dir, std::string& error);
+std::unique_ptr<FrameSource> open_euroc_source(const std::string& dir, std::string& error);
+std::unique_ptr<FrameSource> open_kitti_source(const std::string& dir, std::string& error);
+std::unique_ptr<FrameSource> open_tum_source(const std::string& dir, std::string& error);
+
+/// Reads an 8-bit grey image (colour is converted); empty with `error` on failure.
+cv::Mat read_grey(const std::string& path, std::string& error);
+
+}  // namespace legato::vo
