@@ -32,7 +32,12 @@ bool boolean(const Value& v) {
 
 }  // namespace
 
-link::LinkConfig read_link_section(const MapReader& m, const std::string& config_file) {
+link::LinkConfig read_link_section(const MapReader& top, const std::string& config_file) {
+  const MapReader m = top.optional_map(
+      "link", {"enabled", "bind_address", "bind_port", "peer_address", "peer_port",
+               "allowed_sources", "key_file", "auth", "allow_unauthenticated", "source_id",
+               "state_rate_hz", "heartbeat_rate_hz", "health_rate_hz", "clock", "resend_interval_s",
+               "resend_timeout_s", "thread_priority", "receive_batch", "receive_buffer_bytes"});
   link::LinkConfig c;
   if (auto v = m.find("enabled")) c.enabled = boolean(*v);
   if (auto v = m.find("bind_address")) c.bind_address = ipv4(*v);

@@ -9,7 +9,8 @@
 
 namespace legato::config::detail {
 
-/// `config_file` resolves a relative key_file against the config's own folder.
-link::LinkConfig read_link_section(const MapReader& link, const std::string& config_file);
+/// The optional `link:` map of `top` (legato's and legato-perception's config files take the same
+/// section). `config_file` resolves a relative key_file against the config's own folder.
+link::LinkConfig read_link_section(const MapReader& top, const std::string& config_file);
 
 }  // namespace legato::config::detail

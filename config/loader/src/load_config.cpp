@@ -11,6 +11,7 @@
 #include <system_error>
 #include <vector>
 
+#include "document.hpp"
 #include "drivers_section.hpp"
 #include "estimator_section.hpp"
 #include "link_section.hpp"
@@ -46,19 +47,15 @@ LegatoConfig read_document(const YAML::Node& root, const std::string& file) {
   cfg.runtime = detail::read_runtime_section(top.optional_map(
       "runtime",
       {"priority", "cpu", "lock_memory", "shm_name", "watchdog_periods", "startup_timeout_s"}));
-  cfg.link = detail::read_link_section(
-      top.optional_map("link", {"enabled", "bind_address", "bind_port", "peer_address", "peer_port",
-                                "allowed_sources", "key_file", "auth", "allow_unauthenticated",
-                                "source_id", "state_rate_hz", "heartbeat_rate_hz", "health_rate_hz",
-                                "clock", "resend_interval_s", "resend_timeout_s", "thread_priority",
-                                "receive_batch", "receive_buffer_bytes"}),
-      file);
+  cfg.link = detail::read_link_section(top, file);
   return cfg;
 }
 
 }  // namespace
 
-LegatoConfig load_config_from_string(const std::string& yaml, const std::string& file_name) {
+namespace detail {
+
+YAML::Node parse_one_document(const std::string& yaml, const std::string& file_name) {
   std::vector<YAML::Node> documents;
   try {
     documents = YAML::LoadAll(yaml);
@@ -75,14 +72,10 @@ LegatoConfig load_config_from_string(const std::string& yaml, const std::string&
                       "expected one YAML document, found " + std::to_string(documents.size()) +
                           " (a line '---' starts another)");
   }
-  try {
-    return read_document(documents.front(), file_name);
-  } catch (const YAML::Exception& e) {  // not expected: the readers check before converting
-    throw ConfigError(file_name, line_of(e.mark), "", e.msg);
-  }
+  return documents.front();
 }
 
-LegatoConfig load_config(const std::string& path) {
+std::string read_config_text(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
     throw ConfigError(path, 0, "", "is a directory, not a configuration file");
@@ -98,7 +91,22 @@ LegatoConfig load_config(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ConfigError(path, 0, "", "cannot read file");
-  return load_config_from_string(text.str(), path);
+  return text.str();
+}
+
+}  // namespace detail
+
+LegatoConfig load_config_from_string(const std::string& yaml, const std::string& file_name) {
+  const YAML::Node root = detail::parse_one_document(yaml, file_name);
+  try {
+    return read_document(root, file_name);
+  } catch (const YAML::Exception& e) {  // not expected: the readers check before converting
+    throw ConfigError(file_name, line_of(e.mark), "", e.msg);
+  }
+}
+
+LegatoConfig load_config(const std::string& path) {
+  return load_config_from_string(detail::read_config_text(path), path);
 }
 
 }  // namespace legato::config

@@ -32,11 +32,10 @@ struct LinkStatistics {
   Counter accepted{0};   // passed every check
   std::array<Counter, static_cast<std::size_t>(wire::DecodeError::kCount)> decode_errors{};
   std::array<Counter, static_cast<std::size_t>(Refusal::kCount)> refusals{};
-  Counter corrections_queued{0};  // handed to the RT ring
-  Counter correction_copies{0};   // a resent correction that was already queued: acked again
-  Counter corrections_ring_full{0};
-  Counter correction_id_restarts{0};  // ids started again (a restarted perception process)  // the
-                                      // RT ring was full: not acked, the sender resends
+  Counter corrections_queued{0};      // handed to the RT ring
+  Counter correction_copies{0};       // a resent correction that was already queued: acked again
+  Counter corrections_ring_full{0};   // the RT ring was full: not acked, the sender resends
+  Counter correction_id_restarts{0};  // ids started again (a restarted perception process)
   Counter states_received{0};
   Counter states_unmapped{0};  // arrived before the clock offset was known: dropped, not refused
   Counter states_sent{0};

@@ -1,0 +1,119 @@
+#include "legato/config/perception_config.hpp"
+
+#include "document.hpp"
+#include "link_section.hpp"
+#include "units.hpp"
+#include "yaml_reader.hpp"
+
+namespace legato::config {
+namespace {
+
+using detail::Bound;
+using detail::deg_to_rad;
+using detail::MapReader;
+using detail::Value;
+
+int whole(const MapReader& m, std::string_view key, int fallback, long long lo, long long hi) {
+  const auto v = m.find(key);
+  if (!v) return fallback;
+  const long long x = v->integer();
+  if (x < lo || x > hi)
+    v->fail("must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(x);
+}
+
+void read_vo(const MapReader& m, PerceptionConfig& c) {
+  vo::VoParams& p = c.vo;
+  p.pyramid_levels = whole(m, "pyramid_levels", p.pyramid_levels, 1, 5);
+  p.target_features = whole(m, "target_features", p.target_features, 50, 20000);
+  p.bucket_width_px = whole(m, "bucket_width_px", p.bucket_width_px, 16, 1024);
+  p.features_per_bucket = whole(m, "features_per_bucket", p.features_per_bucket, 1, 1000);
+  c.depth_noise_from_source = !m.has("depth_noise_k");
+  p.depth_noise_k = m.number_or("depth_noise_k", p.depth_noise_k, Bound::kNonNegative);
+  c.max_depth_from_source = !m.has("max_feature_depth_m");
+  p.max_feature_depth_m =
+      m.number_or("max_feature_depth_m", p.max_feature_depth_m, Bound::kPositive);
+  p.search_radius_px = m.number_or("search_radius_px", p.search_radius_px, Bound::kPositive);
+  p.search_radius_no_prior_px =
+      m.number_or("search_radius_no_prior_px", p.search_radius_no_prior_px, Bound::kPositive);
+  p.clique_tolerance_m = m.number_or("clique_tolerance_m", p.clique_tolerance_m, Bound::kPositive);
+  p.outlier_reprojection_px =
+      m.number_or("outlier_reprojection_px", p.outlier_reprojection_px, Bound::kPositive);
+  p.min_inliers = whole(m, "min_inliers", p.min_inliers, 6, 10000);
+  p.max_mean_reprojection_px =
+      m.number_or("max_mean_reprojection_px", p.max_mean_reprojection_px, Bound::kPositive);
+  p.dark_mean_grey = m.number_or("dark_mean_grey", p.dark_mean_grey, Bound::kNonNegative);
+  p.min_depth_fraction =
+      m.number_or("min_depth_fraction", p.min_depth_fraction, Bound::kUnitInterval);
+  p.blur_ratio = m.number_or("blur_ratio", p.blur_ratio, Bound::kUnitInterval);
+  p.keyframe_min_inliers = whole(m, "keyframe_min_inliers", p.keyframe_min_inliers, 6, 10000);
+  p.keyframe_inlier_fraction =
+      m.number_or("keyframe_inlier_fraction", p.keyframe_inlier_fraction, Bound::kUnitInterval);
+  p.window_s = m.number_or("window_s", p.window_s, Bound::kPositive);
+  if (p.window_s > 30.0) m.fail_at("window_s", "must be at most 30 s (the estimator's history)");
+  p.min_pixel_sigma = m.number_or("min_pixel_sigma", p.min_pixel_sigma, Bound::kNonNegative);
+  p.covariance_inflation =
+      m.number_or("covariance_inflation", p.covariance_inflation, Bound::kPositive);
+  if (p.keyframe_min_inliers < p.min_inliers)
+    m.fail_at("keyframe_min_inliers", "must be at least min_inliers");
+}
+
+PerceptionConfig read_document(const YAML::Node& root, const std::string& file) {
+  const Value root_value(file, root, "", root.Mark().is_null() ? 1 : root.Mark().line + 1);
+  if (!root.IsMap())
+    root_value.fail("expected a map with the sections 'link', 'vo' and 'camera_in_base', got " +
+                    root_value.describe());
+  const MapReader top = root_value.map({"link", "vo", "camera_in_base"});
+  PerceptionConfig c;
+  c.source_file = file;
+  c.link = detail::read_link_section(top, file);
+  const auto link = top.find("link");
+  if (!link || !link->node().IsMap() || !link->node()["source_id"]) c.link.source_id = 2;
+  read_vo(top.optional_map("vo", {"pyramid_levels",
+                                  "target_features",
+                                  "bucket_width_px",
+                                  "features_per_bucket",
+                                  "depth_noise_k",
+                                  "max_feature_depth_m",
+                                  "search_radius_px",
+                                  "search_radius_no_prior_px",
+                                  "clique_tolerance_m",
+                                  "outlier_reprojection_px",
+                                  "min_inliers",
+                                  "max_mean_reprojection_px",
+                                  "dark_mean_grey",
+                                  "min_depth_fraction",
+                                  "blur_ratio",
+                                  "keyframe_min_inliers",
+                                  "keyframe_inlier_fraction",
+                                  "window_s",
+                                  "min_pixel_sigma",
+                                  "covariance_inflation"}),
+          c);
+  if (auto v = top.find("camera_in_base")) {
+    const MapReader pose = v->map({"xyz", "rpy_deg"});
+    c.t_base_cam = pose.get("xyz").vec3();
+    const Vec3 rpy = pose.get("rpy_deg").vec3();
+    c.R_base_cam = rpy_to_matrix(deg_to_rad(rpy.x()), deg_to_rad(rpy.y()), deg_to_rad(rpy.z()));
+    c.has_mounting = true;
+  }
+  return c;
+}
+
+}  // namespace
+
+PerceptionConfig load_perception_config_from_string(const std::string& yaml,
+                                                    const std::string& file_name) {
+  const YAML::Node root = detail::parse_one_document(yaml, file_name);
+  try {
+    return read_document(root, file_name);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file_name, e.mark.is_null() ? 0 : e.mark.line + 1, "", e.msg);
+  }
+}
+
+PerceptionConfig load_perception_config(const std::string& path) {
+  return load_perception_config_from_string(detail::read_config_text(path), path);
+}
+
+}  // namespace legato::config

@@ -1,0 +1,323 @@
+// legato-perception: the perception computer's program (paper §V). It reads grey + depth images,
+// runs the visual odometry, and sends each N-frame window (eq. 6) to legato over the
+// authenticated link, taking legato's state stream as the VO's motion prior.
+//
+//   legato-perception --source DIR [--layout legato|euroc|kitti|tum] [--config FILE]
+//                     [--out windows.csv] [--log frames.csv] [--pace realtime|fast] [--no-link]
+//
+// A frame that cannot be used (missing or corrupt file, wrong size, empty depth) is refused with
+// a message and counted; the program keeps going. Exit codes: 0 done, 1 usage, 2 config or
+// source error, 5 link error (the port cannot be bound).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "legato/config/perception_config.hpp"
+#include "legato/link/key_file.hpp"
+#include "legato/link/link_endpoint.hpp"
+#include "legato/perception/state_prior_buffer.hpp"
+#include "legato/perception/vo_wire.hpp"
+#include "legato/vo/frame_source.hpp"
+#include "legato/vo/visual_odometry.hpp"
+
+namespace {
+
+using namespace legato;
+
+constexpr int kExitUsage = 1;
+constexpr int kExitSource = 2;
+constexpr int kExitLink = 5;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int /*sig*/) { g_stop.store(true); }
+
+struct Args {
+  std::string source, layout, config, out, log;
+  bool realtime = false;
+  bool pace_given = false;
+  bool no_link = false;
+};
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: legato-perception --source DIR [--layout legato|euroc|kitti|tum]\n"
+               "                         [--config FILE] [--out windows.csv] [--log frames.csv]\n"
+               "                         [--pace realtime|fast] [--no-link]\n");
+}
+
+bool parse(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    std::string pace;
+    if (k == "--source") {
+      if (!value(a.source)) return false;
+    } else if (k == "--layout") {
+      if (!value(a.layout)) return false;
+    } else if (k == "--config") {
+      if (!value(a.config)) return false;
+    } else if (k == "--out") {
+      if (!value(a.out)) return false;
+    } else if (k == "--log") {
+      if (!value(a.log)) return false;
+    } else if (k == "--pace") {
+      if (!value(pace) || (pace != "realtime" && pace != "fast")) return false;
+      a.realtime = pace == "realtime";
+      a.pace_given = true;
+    } else if (k == "--no-link") {
+      a.no_link = true;
+    } else {
+      return false;
+    }
+  }
+  return !a.source.empty();
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// Why the VO would refuse this frame, in words (it only says kBadInput).
+std::string describe_bad_frame(const vo::SourceFrame& f, const vo::PinholeCamera& cam) {
+  if (f.grey.empty()) return "the grey image is empty";
+  if (f.depth.empty()) return "the depth image is empty";
+  if (f.grey.type() != CV_8UC1) return "the grey image is not 8-bit single-channel";
+  if (f.depth.type() != CV_32FC1) return "the depth image is not float metres";
+  if (f.grey.cols != cam.width || f.grey.rows != cam.height)
+    return "grey image of " + std::to_string(f.grey.cols) + "x" + std::to_string(f.grey.rows) +
+           ", the camera is " + std::to_string(cam.width) + "x" + std::to_string(cam.height);
+  if (f.depth.size() != f.grey.size())
+    return "depth image of " + std::to_string(f.depth.cols) + "x" + std::to_string(f.depth.rows) +
+           ", the grey image is " + std::to_string(f.grey.cols) + "x" + std::to_string(f.grey.rows);
+  return "its capture time is not after the key frame's";
+}
+
+/// Takes the state stream for the VO prior; legato-perception accepts no corrections.
+class PerceptionHandlers final : public link::LinkHandlers {
+ public:
+  explicit PerceptionHandlers(perception::StatePriorBuffer& b) : buffer_(b) {}
+  bool on_correction(const wire::Message& /*correction*/) override { return true; }
+  void on_state(const wire::StateStream& s) override { buffer_.push(s); }
+
+ private:
+  perception::StatePriorBuffer& buffer_;
+};
+
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f != nullptr) std::fclose(f);
+  }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (!parse(argc, argv, args)) {
+    usage();
+    return kExitUsage;
+  }
+  config::PerceptionConfig cfg;
+  if (!args.config.empty()) {
+    try {
+      cfg = config::load_perception_config(args.config);
+    } catch (const config::ConfigError& e) {
+      std::fprintf(stderr, "legato-perception: %s\n", e.what());
+      return kExitSource;
+    }
+  }
+  std::string error;
+  std::unique_ptr<vo::FrameSource> source = vo::open_frame_source(args.source, args.layout, error);
+  if (!source) {
+    std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
+    return kExitSource;
+  }
+  const vo::SourceInfo& info = source->info();
+  vo::VoParams params = cfg.vo;
+  if (cfg.depth_noise_from_source) params.depth_noise_k = info.depth_noise_k;
+  if (cfg.max_depth_from_source) params.max_feature_depth_m = info.max_depth_m;
+  vo::CameraMounting mounting = info.mounting;
+  if (cfg.has_mounting) mounting = {cfg.R_base_cam, cfg.t_base_cam};
+  std::printf("legato-perception: %s sequence %s, %zu frames, %dx%d, fx %.1f\n",
+              info.layout.c_str(), args.source.c_str(), info.frames, info.camera.width,
+              info.camera.height, info.camera.fx);
+
+  perception::StatePriorBuffer states;
+  PerceptionHandlers handlers(states);
+  std::unique_ptr<link::LinkEndpoint> endpoint;
+  if (cfg.link.enabled && !args.no_link) {
+    link::Key key{};
+    if (!cfg.link.key_file.empty()) {
+      if (!link::load_key_file(cfg.link.key_file, key, error)) {
+        std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
+        return kExitSource;
+      }
+    } else {
+      std::fprintf(stderr, "legato-perception: WARNING: the perception link is UNAUTHENTICATED\n");
+    }
+    endpoint = std::make_unique<link::LinkEndpoint>(cfg.link, key, handlers);
+    if (!endpoint->open(error)) {
+      std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
+      return kExitLink;
+    }
+    endpoint->start();
+    if (!args.pace_given) args.realtime = true;  // the times must be now-ish for legato
+  }
+
+  File out, log;
+  if (!args.out.empty()) {
+    out.reset(std::fopen(args.out.c_str(), "w"));
+    if (!out) {
+      std::fprintf(stderr, "legato-perception: cannot write %s: %s\n", args.out.c_str(),
+                   std::strerror(errno));
+      return kExitSource;
+    }
+    std::fprintf(out.get(),
+                 "t_start_ns,t_end_ns,tx,ty,tz,qw,qx,qy,qz,inliers,reprojection_px,sigma_tx,"
+                 "sigma_ty,sigma_tz,correction_id\n");
+  }
+  if (!args.log.empty()) {
+    log.reset(std::fopen(args.log.c_str(), "w"));
+    if (!log) {
+      std::fprintf(stderr, "legato-perception: cannot write %s: %s\n", args.log.c_str(),
+                   std::strerror(errno));
+      return kExitSource;
+    }
+    std::fprintf(log.get(), "capture_ns,outcome,features,matches,inliers,reprojection_px,ms\n");
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  vo::VisualOdometry odometry(info.camera, mounting, params);
+  std::uint32_t next_id = perception::first_correction_id();
+  std::uint64_t read = 0, skipped = 0, refused = 0, windows = 0, sent = 0, send_full = 0,
+                with_prior = 0;
+  std::vector<double> ms;
+  // Recorded times are moved onto this computer's monotonic clock: the first frame is "now".
+  std::int64_t offset_ns = 0;
+  bool have_offset = false;
+  vo::FrameOutcome last_failure = vo::FrameOutcome::kTracked;
+  vo::SourceFrame frame;
+  while (!g_stop.load()) {
+    const vo::ReadResult res = source->next(frame, error);
+    if (res == vo::ReadResult::kEnd) break;
+    if (res == vo::ReadResult::kSkipped) {
+      ++skipped;
+      std::fprintf(stderr, "legato-perception: frame skipped: %s\n", error.c_str());
+      continue;
+    }
+    ++read;
+    if (!have_offset) {
+      offset_ns = args.realtime || endpoint ? monotonic_ns() - frame.capture_ns : 0;
+      have_offset = true;
+    }
+    if (args.realtime) {
+      const std::int64_t due = frame.capture_ns + offset_ns;
+      const std::int64_t now = monotonic_ns();
+      if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+    }
+    vo::BasePosePrior prior;
+    const bool has_prior = endpoint && states.pose_at(frame.capture_ns + offset_ns, prior);
+    with_prior += has_prior ? 1 : 0;
+    std::optional<vo::VoMeasurement> m;
+    const auto t0 = std::chrono::steady_clock::now();
+    const vo::FrameReport r = odometry.process(frame.capture_ns, frame.grey, frame.depth,
+                                               has_prior ? &prior : nullptr, m);
+    const double frame_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    ms.push_back(frame_ms);
+    if (r.outcome == vo::FrameOutcome::kBadInput) {
+      ++refused;
+      std::fprintf(stderr, "legato-perception: frame %s refused: %s\n", frame.name.c_str(),
+                   describe_bad_frame(frame, info.camera).c_str());
+    }
+    // Failures (paper Fig. 3: dark, blurred, no depth, too few inliers) are reported when they
+    // begin: no window is sent until tracking has started again.
+    if (vo::is_failure(r.outcome) && r.outcome != last_failure) {
+      std::fprintf(stderr,
+                   "legato-perception: frame %s: VO failed (%s: mean grey %.0f, depth on %.0f %% "
+                   "of the image, %d inliers); nothing is sent until it tracks again\n",
+                   frame.name.c_str(), vo::outcome_name(r.outcome), r.quality.mean_grey,
+                   100.0 * r.quality.depth_fraction, r.inliers);
+    }
+    if (r.outcome != vo::FrameOutcome::kBadInput)
+      last_failure = vo::is_failure(r.outcome) ? r.outcome : vo::FrameOutcome::kTracked;
+    if (log) {
+      std::fprintf(log.get(), "%lld,%s,%d,%d,%d,%.3f,%.2f\n",
+                   static_cast<long long>(frame.capture_ns), vo::outcome_name(r.outcome),
+                   r.features, r.matches, r.inliers, r.reprojection_px, frame_ms);
+    }
+    if (!m) continue;
+    ++windows;
+    const std::uint32_t id = next_id++;
+    if (endpoint) {
+      if (endpoint->send_correction(perception::to_vo_motion(*m, id, offset_ns)))
+        ++sent;
+      else
+        ++send_full;
+    }
+    if (out) {
+      std::fprintf(out.get(),
+                   "%lld,%lld,%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f,%d,%.3f,%.6f,%.6f,%.6f,%u\n",
+                   static_cast<long long>(m->t_start_ns), static_cast<long long>(m->t_end_ns),
+                   m->translation.x(), m->translation.y(), m->translation.z(), m->rotation.w(),
+                   m->rotation.x(), m->rotation.y(), m->rotation.z(), m->inliers,
+                   m->reprojection_px, std::sqrt(m->covariance(0, 0)),
+                   std::sqrt(m->covariance(1, 1)), std::sqrt(m->covariance(2, 2)), id);
+    }
+  }
+  if (endpoint) {
+    // Let the last windows be acknowledged (the link resends for up to resend_timeout).
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::duration<double>(cfg.link.resend_timeout_s + 0.2);
+    while (endpoint->corrections_in_flight() > 0 && std::chrono::steady_clock::now() < until &&
+           !g_stop.load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    endpoint->stop();
+  }
+
+  // Summary.
+  const vo::VoCounters& c = odometry.counters();
+  std::printf("frames read %llu, skipped %llu (unreadable), refused %llu (bad input)\n",
+              static_cast<unsigned long long>(read), static_cast<unsigned long long>(skipped),
+              static_cast<unsigned long long>(refused));
+  std::printf(
+      "vo: windows %llu, key frames %llu, resets %llu\n", static_cast<unsigned long long>(windows),
+      static_cast<unsigned long long>(c.keyframes), static_cast<unsigned long long>(c.resets));
+  for (std::size_t i = 0; i < vo::kFrameOutcomeCount; ++i) {
+    if (c.outcomes[i] != 0)
+      std::printf("vo outcome %s %llu\n", vo::outcome_name(static_cast<vo::FrameOutcome>(i)),
+                  static_cast<unsigned long long>(c.outcomes[i]));
+  }
+  if (!ms.empty()) {
+    std::sort(ms.begin(), ms.end());
+    std::printf("vo ms per frame: median %.2f, p95 %.2f, max %.2f\n", ms[ms.size() / 2],
+                ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back());
+  }
+  if (endpoint) {
+    const link::LinkStatistics& s = endpoint->statistics();
+    std::printf(
+        "link: windows sent %llu, queue full %llu, acknowledged %llu, expired %llu, "
+        "states received %llu, frames with a state prior %llu\n",
+        static_cast<unsigned long long>(sent), static_cast<unsigned long long>(send_full),
+        static_cast<unsigned long long>(s.corrections_acked.load()),
+        static_cast<unsigned long long>(s.corrections_expired.load()),
+        static_cast<unsigned long long>(states.received()),
+        static_cast<unsigned long long>(with_prior));
+  }
+  return 0;
+}
