@@ -143,6 +143,8 @@ estimator:
     accel_noise_density: 9.8e-4      # m/s^2/sqrt(Hz), velocity random walk
     gyro_bias_random_walk: 1.0e-6    # rad/s^2/sqrt(Hz)
     accel_bias_random_walk: 1.0e-5   # m/s^3/sqrt(Hz)
+    position_random_walk: 0.01     # m/sqrt(s): slow leg-odometry drift (not an IMU figure); lets
+                                     # VO/AICP corrections move the estimate (docs/tuning.md)
 
   imu_limits:                    # a sample beyond these is a corrupt frame and is refused
     max_angular_rate: 35.0           # rad/s (2000 deg/s, the range of common MEMS gyros)

@@ -4,15 +4,17 @@
 Usage: python3 hil_tests/eval/plot_run.py OUT_DIR
 Inputs (written by legato-sim):
   OUT_DIR/results.json            {"scenario": ..., "runs": [{"imu": "mems"|"fog",
+                                   "config": "imu-lo"|"imu-lo-vo" (default imu-lo),
+                                   "dir": run folder (default: the imu),
                                    "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]}
-  OUT_DIR/<imu>/estimate.tum      TUM rows "t x y z qx qy qz qw" (s, m, world<-base)
-  OUT_DIR/<imu>/ground_truth.tum  same timestamps as estimate.tum
-  OUT_DIR/<imu>/ddt_windows.csv   end_time_s,ddt_xyz_cm_per_m (one row per 10 s window)
-  OUT_DIR/<imu>/eq11.csv          optional: time_s,translation_m,rotation_deg
+  OUT_DIR/<dir>/estimate.tum      TUM rows "t x y z qx qy qz qw" (s, m, world<-base)
+  OUT_DIR/<dir>/ground_truth.tum  same timestamps as estimate.tum
+  OUT_DIR/<dir>/ddt_windows.csv   end_time_s,ddt_xyz_cm_per_m (one row per 10 s window)
+  OUT_DIR/<dir>/eq11.csv          optional: time_s,translation_m,rotation_deg
 Outputs (in OUT_DIR, overwritten):
   top_view.png         x-y trajectories: ground truth and each IMU's estimate
   error_over_time.png  position error x, y, z, norm and yaw error (deg) against time
-  ddt_histogram.png    per-window DDT XYZ per IMU, run medians and the paper's IMU-LO figures
+  ddt_histogram.png    per-window DDT XYZ per run, run medians and the paper's Table II figures
   eq11.png             only if some eq11.csv exists: eq. 11 translation/rotation error
 Exit codes: 0 success, 2 missing or malformed input, 1 missing numpy/matplotlib or write error.
 """
@@ -33,8 +35,10 @@ except ImportError as e:
 PROG, MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6), 110
 COLOURS = {"mems": "tab:red", "fog": "tab:blue"}
 LABELS = {"mems": "MEMS", "fog": "FOG"}
-PAPER_DDT = {"fog": ("paper IMU-LO KVH 1775 FOG", 3.27),
-             "mems": ("paper IMU-LO Microstrain MEMS", 3.63)}
+CONFIGS = {"imu-lo": ("IMU-LO", "-"), "imu-lo-vo": ("IMU-LO-VO", "--")}  # label, line style
+PAPER_DDT = [("fog", "paper IMU-LO KVH 1775 FOG", 3.27),
+             ("mems", "paper IMU-LO Microstrain MEMS", 3.63),
+             ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67)]
 
 
 class InputError(Exception):
@@ -66,7 +70,10 @@ def load_table(path, ncols, header=None):
 def load_run(out_dir, run):
     if not isinstance(run, dict) or run.get("imu") not in COLOURS:
         raise InputError('results.json: each run needs "imu": "mems" or "fog"')
-    imu, d = run["imu"], os.path.join(out_dir, run["imu"])
+    imu, config = run["imu"], run.get("config", "imu-lo")
+    if config not in CONFIGS:
+        raise InputError(f"results.json: unknown config '{config}'")
+    d = os.path.join(out_dir, run.get("dir", imu))
     try:
         median = float(run["ddt_cm_per_m"]["xyz"])
     except (KeyError, TypeError, ValueError):
@@ -79,7 +86,9 @@ def load_run(out_dir, run):
     eq11_path, eq11 = os.path.join(d, "eq11.csv"), None
     if os.path.exists(eq11_path):  # Experiment 2 scenarios only
         eq11 = load_table(eq11_path, 3, "time_s,translation_m,rotation_deg")
-    return {"imu": imu, "median": median, "est": est, "gt": gt, "ddt": ddt[:, 1], "eq11": eq11}
+    return {"imu": imu, "config": config, "median": median, "est": est, "gt": gt,
+            "ddt": ddt[:, 1], "eq11": eq11, "label": f"{LABELS[imu]} {CONFIGS[config][0]}",
+            "ls": CONFIGS[config][1]}
 
 
 def load_results(out_dir):
@@ -96,8 +105,8 @@ def load_results(out_dir):
     if not isinstance(res, dict) or not isinstance(res.get("runs"), list) or not res["runs"]:
         raise InputError(f'{path}: needs a non-empty "runs" list')
     runs = [load_run(out_dir, r) for r in res["runs"]]
-    if len({r["imu"] for r in runs}) != len(runs):
-        raise InputError(f"{path}: more than one run per IMU")
+    if len({(r["imu"], r["config"]) for r in runs}) != len(runs):
+        raise InputError(f"{path}: more than one run per IMU and configuration")
     return str(res.get("scenario", "?")), runs
 
 
@@ -129,8 +138,8 @@ def plot_all(out_dir, scenario, runs):
     ax.plot(gt[:, 1], gt[:, 2], color="black", lw=1.5, label="ground truth")
     for r in runs:
         e = decimate(r["est"])
-        ax.plot(e[:, 1], e[:, 2], color=COLOURS[r["imu"]], lw=1,
-                label=f"estimate ({LABELS[r['imu']]})")
+        ax.plot(e[:, 1], e[:, 2], color=COLOURS[r["imu"]], ls=r["ls"], lw=1,
+                label=f"estimate ({r['label']})")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{scenario}: top view")
     save(fig, out_dir, "top_view.png", ax)
@@ -144,7 +153,7 @@ def plot_all(out_dir, scenario, runs):
         for i, name in enumerate(["x", "y", "z"]):
             top.plot(d[:, 0], d[:, 1 + i], lw=1, label=name)
         top.plot(d[:, 0], d[:, 4], color="black", lw=1.5, label="norm")
-        top.set(ylabel="position error [m]", title=f"{LABELS[r['imu']]}: estimate - truth")
+        top.set(ylabel="position error [m]", title=f"{r['label']}: estimate - truth")
         bottom.plot(d[:, 0], d[:, 5], color=COLOURS[r["imu"]], lw=1, label="yaw")
         bottom.set(xlabel="time [s]", ylabel="yaw error [deg]")
     fig.suptitle(f"{scenario}: error over time")
@@ -154,12 +163,13 @@ def plot_all(out_dir, scenario, runs):
     values = np.concatenate([r["ddt"] for r in runs])
     bins = np.histogram_bin_edges(values, bins=30) if values.size else 10
     for r in runs:
-        c, lab, n = COLOURS[r["imu"]], LABELS[r["imu"]], r["ddt"].size
+        c, lab, n = COLOURS[r["imu"]], r["label"], r["ddt"].size
         if n:
-            ax.hist(r["ddt"], bins=bins, color=c, alpha=0.45, label=f"{lab} windows (n={n})")
-        ax.axvline(r["median"], color=c, ls="--", lw=2,
+            ax.hist(r["ddt"], bins=bins, color=c, alpha=0.45 if r["ls"] == "-" else 0.25,
+                    hatch=None if r["ls"] == "-" else "//", label=f"{lab} windows (n={n})")
+        ax.axvline(r["median"], color=c, ls=r["ls"], lw=2,
                    label=f"{lab} median {r['median']:.3g} cm/m")
-    for imu, (lab, v) in PAPER_DDT.items():
+    for imu, lab, v in PAPER_DDT:
         ax.axvline(v, color=COLOURS[imu], ls=":", lw=2, label=f"{lab}: {v} cm/m")
     ax.set(xlabel="DDT XYZ per 10 s window [cm/m]", ylabel="windows",
            title=f"{scenario}: DDT XYZ")
@@ -170,7 +180,7 @@ def plot_all(out_dir, scenario, runs):
         fig, (tr, rot) = plt.subplots(2, 1, figsize=FIGSIZE, sharex=True)
         for r in with_eq11:
             e = decimate(r["eq11"])
-            kw = dict(color=COLOURS[r["imu"]], lw=1, marker=".", ms=3, label=LABELS[r["imu"]])
+            kw = dict(color=COLOURS[r["imu"]], ls=r["ls"], lw=1, marker=".", ms=3, label=r["label"])
             tr.plot(e[:, 0], e[:, 1], **kw)
             rot.plot(e[:, 0], e[:, 2], **kw)
         tr.set(ylabel="translation error [m]", title=f"{scenario}: eq. 11 pose error per sweep")

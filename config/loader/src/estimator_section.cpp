@@ -23,6 +23,8 @@ void read_imu_noise(const MapReader& m, ImuNoiseParams& p) {
       m.number_or("gyro_bias_random_walk", p.gyro_bias_random_walk, Bound::kNonNegative);
   p.accel_bias_random_walk =
       m.number_or("accel_bias_random_walk", p.accel_bias_random_walk, Bound::kNonNegative);
+  p.position_random_walk =
+      m.number_or("position_random_walk", p.position_random_walk, Bound::kNonNegative);
 }
 
 void read_init(const MapReader& m, InitParams& p) {
@@ -140,7 +142,8 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
   }
 
   read_imu_noise(m.optional_map("imu_noise", {"gyro_noise_density", "accel_noise_density",
-                                              "gyro_bias_random_walk", "accel_bias_random_walk"}),
+                                              "gyro_bias_random_walk", "accel_bias_random_walk",
+                                              "position_random_walk"}),
                  p.imu);
   {
     const MapReader lim = m.optional_map("imu_limits", {"max_angular_rate", "max_specific_force"});

@@ -26,11 +26,17 @@ for k in ("xyz", "xy", "x", "y", "z"):
 assert run["ddt_cm_per_m"]["xyz"] > 0.0
 assert isinstance(run["yaw_drift_deg_per_s"], (int, float))
 assert run["realtime_factor"] > 1.0
+vo = [r for r in d["runs"] if r["config"] == "imu-lo-vo"]
+assert len(vo) == 1 and vo[0]["imu"] == "fog" and vo[0]["dir"] == "fog-imu-lo-vo", d["runs"]
+assert vo[0]["vo"]["windows"] >= 5 and vo[0]["vo"]["attached"] == vo[0]["vo"]["windows"], vo[0]
+assert vo[0]["correction_magnitude_m"] > 0.0, vo[0]
+# The VO windows bring the drift down (paper Table II: 3.27 -> 1.67 cm/m).
+assert vo[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (vo[0], run)
 PYEOF
 
 # Same seed, same JSON figures (the wall-clock keys aside).
 "$SIM" run --scenario exp1 --duration 30 --imu fog --seed 3 --json "$tmp/r2.json" > /dev/null
-strip() { sed -E 's/"(wall_s|realtime_factor)":[^,}]*//g' "$1"; }
+strip() { sed -E 's/"(wall_s|realtime_factor|ms_per_frame)":[^,}]*//g' "$1"; }
 [ "$(strip "$tmp/r.json")" = "$(strip "$tmp/r2.json")" ] || fail "same seed gave other figures"
 
 expect_error() {  # expect_error "message part" args...
@@ -44,5 +50,6 @@ expect_error "--imu must be" run --imu gyro
 expect_error "--duration must be" run --duration abc
 expect_error "record needs --out" record --scenario exp1 --duration 12
 expect_error "unknown command" walk
+expect_error "--configs takes imu-lo and imu-lo-vo, got 'imu-lo-aicp'" run --configs imu-lo-aicp
 expect_error "--imu must be mems, fog" record --scenario exp1 --imu both --out "$tmp/d"
 echo "test_cli.sh: all checks passed"

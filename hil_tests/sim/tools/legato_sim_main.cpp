@@ -3,7 +3,8 @@
 //   legato-sim list
 //   legato-sim run    --scenario S [--duration S] [--imu mems|fog|both] [--seed N] [--speed M/S]
 //                     [--config FILE] [--json FILE] [--out DIR] [--leg-errors all|none|LIST]
-//                     [--no-vibration]
+//                     [--no-vibration] [--configs imu-lo,imu-lo-vo] [--camera-size WxH]
+//                     [--camera-rate HZ]
 //   legato-sim record --scenario S --out DIR [--duration S] [--imu mems|fog] [--seed N]
 //                     [--camera-size WxH] [--camera-rate HZ] [--no-camera] [--no-lidar]
 //   legato-sim play   --scenario S --config FILE [--duration S] [--imu mems|fog] [--seed N]
@@ -49,8 +50,10 @@ struct Options {
   std::string out;
   std::string leg_errors = "all";
   bool vibration = true;
-  int camera_width = 1024, camera_height = 1024;
+  int camera_width = 1024, camera_height = 1024;  // record; run's VO defaults to 512 x 512
+  bool camera_size_given = false;
   double camera_rate = 10.0;
+  std::string configs = "imu-lo,imu-lo-vo";
   bool camera = true, lidar = true;
   std::string truth, estimate;
   double start_delay_s = 0.5;
@@ -105,6 +108,8 @@ int usage(const std::string& why) {
       "       legato-sim run --scenario S [--duration S] [--imu mems|fog|both] [--seed N]\n"
       "                      [--speed M_PER_S] [--config FILE] [--json FILE] [--out DIR]\n"
       "                      [--leg-errors all|none|LIST] [--no-vibration]\n"
+      "                      [--configs imu-lo,imu-lo-vo] [--camera-size WxH (512x512)]\n"
+      "                      [--camera-rate HZ]\n"
       "       legato-sim record --scenario S --out DIR [--duration S] [--imu mems|fog]\n"
       "                      [--seed N] [--camera-size WxH] [--camera-rate HZ] [--no-camera]\n"
       "                      [--no-lidar]\n"
@@ -196,6 +201,9 @@ std::string parse(int argc, char** argv, Options& o) {
         return "--camera-size must be WxH with 16 <= W, H <= 4096";
       o.camera_width = w;
       o.camera_height = h;
+      o.camera_size_given = true;
+    } else if (a == "--configs") {
+      o.configs = v;
     } else {
       return "unknown option " + a;
     }
@@ -339,9 +347,19 @@ int main(int argc, char** argv) {
     ro.errors = errors;
     ro.vibration = o.vibration;
     ro.rate_hz = o.rate_hz;
-    std::vector<tools::RunResult> runs;
-    runs.reserve(imus.size());
-    for (const auto& imu : imus) runs.push_back(tools::run_scenario(cfg, scenario, imu, ro));
+    ro.camera_width = o.camera_size_given ? o.camera_width : 512;
+    ro.camera_height = o.camera_size_given ? o.camera_height : 512;
+    ro.camera_rate_hz = o.camera_rate;
+    std::vector<tools::RunSpec> specs;
+    for (std::size_t start = 0; start <= o.configs.size();) {
+      const std::size_t end = std::min(o.configs.find(',', start), o.configs.size());
+      const std::string c = o.configs.substr(start, end - start);
+      if (c != "imu-lo" && c != "imu-lo-vo")
+        return usage("--configs takes imu-lo and imu-lo-vo, got '" + c + "'");
+      for (const auto& imu : imus) specs.push_back({imu, c});
+      start = end + 1;
+    }
+    const std::vector<tools::RunResult> runs = tools::run_scenarios(cfg, scenario, specs, ro);
     tools::ReportContext ctx{&scenario, duration, o.seed, o.leg_errors};
     std::printf("\n");
     tools::print_tables(stdout, ctx, runs);

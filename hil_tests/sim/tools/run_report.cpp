@@ -1,13 +1,16 @@
 #include "run_report.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 namespace legato::tools {
 namespace {
 
 // Paper Table II (Experiment 1, HyQ): DDT XYZ, XY, X, Y, Z in cm/m and median yaw drift deg/s.
+constexpr double kNoFigure = std::numeric_limits<double>::quiet_NaN();
 struct PaperRow {
   const char* config;
   const char* imu;
@@ -19,6 +22,8 @@ constexpr PaperRow kTableII[] = {
     {"imu-lo-aicp", "fog", 0.89, 0.66, 0.35, 0.41, 0.42, 0.014},
     {"imu-lo-vo-aicp", "fog", 0.72, 0.56, 0.32, 0.30, 0.31, 0.014},
     {"imu-lo", "mems", 3.63, 0.97, 0.70, 0.53, 3.47, 0.119},
+    // Table II has no IMU-LO-VO row for the Microstrain: NaN prints as "—".
+    {"imu-lo-vo", "mems", kNoFigure, kNoFigure, kNoFigure, kNoFigure, kNoFigure, kNoFigure},
     {"imu-lo-vo-aicp", "mems", 0.78, 0.58, 0.35, 0.31, 0.36, 0.016},
 };
 
@@ -31,9 +36,18 @@ const char* pretty_config(const std::string& c) {
 }
 
 const char* pending_reason(const std::string& c) {
-  if (c == "imu-lo-vo") return "VO producer not built yet (issue 7)";
+  if (c == "imu-lo-vo") return "not run (--configs)";
   if (c == "imu-lo-aicp") return "AICP producer not built yet (issue 8)";
-  return "VO and AICP producers not built yet (issues 7, 8)";
+  return "AICP producer not built yet (issue 8)";
+}
+
+/// " (paper)" after our figure, or " (—)" where Table II has none.
+void print_paper(std::FILE* out, double v, int decimals) {
+  if (std::isnan(v)) {
+    std::fprintf(out, " (—)");
+  } else {
+    std::fprintf(out, " (%.*f)", decimals, v);
+  }
 }
 
 const RunResult* find_run(const std::vector<RunResult>& runs, const std::string& config,
@@ -81,12 +95,9 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
       const double paper[6] = {row.xyz, row.xy, row.x, row.y, row.z, row.yaw};
       if (r == nullptr) {
         for (int i = 0; i < 6; ++i) {
-          if (exp1 && i == 5)
-            std::fprintf(out, " — (%.3f) |", paper[i]);
-          else if (exp1)
-            std::fprintf(out, " — (%.2f) |", paper[i]);
-          else
-            std::fprintf(out, " — |");
+          std::fprintf(out, " —");
+          if (exp1) print_paper(out, paper[i], i == 5 ? 3 : 2);
+          std::fprintf(out, " |");
         }
         std::fprintf(out, "\n");
         continue;
@@ -98,8 +109,7 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
           std::fprintf(out, " %.4f", ours[i]);
         else
           std::fprintf(out, " %.2f", ours[i]);
-        if (exp1 && i == 5) std::fprintf(out, " (%.3f)", paper[i]);
-        if (exp1 && i < 5) std::fprintf(out, " (%.2f)", paper[i]);
+        if (exp1) print_paper(out, paper[i], i == 5 ? 3 : 2);
         std::fprintf(out, " |");
       }
       std::fprintf(out, "\n");
@@ -136,6 +146,20 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
                  static_cast<unsigned long long>(c.feet_slip_rejected),
                  static_cast<unsigned long long>(c.impacts));
   }
+  for (const auto& r : runs) {
+    if (r.vo.frames == 0) continue;
+    std::fprintf(out,
+                 "VO %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached, "
+                 "%ld refused by the estimator; %.0f inliers per frame, %.1f ms per frame; "
+                 "corrections moved the published position by %.2f cm on average\n",
+                 r.imu.c_str(), r.vo.frames, r.vo.tracked, r.vo.failed, r.vo.windows, r.vo.attached,
+                 r.vo.refused, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
+                 100.0 * r.correction_magnitude_m);
+  }
+}
+
+std::string run_dir_name(const RunResult& r) {
+  return r.config == "imu-lo" ? r.imu : r.imu + "-" + r.config;
 }
 
 void write_json(const std::string& path, const ReportContext& ctx,
@@ -164,7 +188,14 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"rotation_median_deg\":" << r.eq11.rotation_median_deg
         << ",\"rotation_max_deg\":" << r.eq11.rotation_max_deg
         << ",\"rotation_final_deg\":" << r.eq11.rotation_final_deg << "}"
-        << ",\"correction_magnitude\":null"
+        << ",\"dir\":\"" << run_dir_name(r) << "\""
+        << ",\"correction_magnitude_m\":"
+        << (r.vo.attached > 0 ? std::to_string(r.correction_magnitude_m) : std::string("null"))
+        << ",\"vo\":{\"frames\":" << r.vo.frames << ",\"tracked\":" << r.vo.tracked
+        << ",\"failed\":" << r.vo.failed << ",\"windows\":" << r.vo.windows
+        << ",\"attached\":" << r.vo.attached << ",\"refused\":" << r.vo.refused
+        << ",\"mean_inliers\":" << r.vo.mean_inliers << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame
+        << "}"
         << ",\"velocity_rms_m_per_s\":" << r.velocity_rms << ",\"wall_s\":" << r.wall_s
         << ",\"realtime_factor\":" << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0)
         << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated
@@ -176,7 +207,7 @@ void write_json(const std::string& path, const ReportContext& ctx,
 }
 
 void write_run_files(const std::string& dir, const ReportContext& ctx, const RunResult& r) {
-  const std::string d = dir + "/" + r.imu;
+  const std::string d = dir + "/" + run_dir_name(r);
   std::filesystem::create_directories(d);
   eval::write_tum(r.estimate, d + "/estimate.tum");
   eval::write_tum(r.truth, d + "/ground_truth.tum");

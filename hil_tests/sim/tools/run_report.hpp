@@ -23,7 +23,9 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
 /// "ddt_cm_per_m":{...},"yaw_drift_deg_per_s":..., ...}]}.
 void write_json(const std::string& path, const ReportContext& ctx,
                 const std::vector<RunResult>& runs);
-/// DIR/<imu>/estimate.tum, ground_truth.tum, ddt_windows.csv, eq11.csv (Experiment 2 only).
+/// The run's folder under --out: "<imu>" for IMU-LO, "<imu>-<config>" otherwise.
+std::string run_dir_name(const RunResult& r);
+/// DIR/<run dir>/estimate.tum, ground_truth.tum, ddt_windows.csv, eq11.csv (Experiment 2 only).
 void write_run_files(const std::string& dir, const ReportContext& ctx, const RunResult& run);
 /// DIR/report.md: the tables, the scenario, and links to the plots of plot_run.py.
 void write_report_md(const std::string& dir, const ReportContext& ctx,

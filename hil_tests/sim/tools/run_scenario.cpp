@@ -2,87 +2,247 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <stdexcept>
 
 #include "legato/estimator/estimator.hpp"
+#include "legato/sim/camera_rig.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/world.hpp"
+#include "legato/vo/visual_odometry.hpp"
 
 namespace legato::tools {
+namespace {
 
-RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
-                       const std::string& imu, const RunOptions& o) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const sim::World world(scenario.world);
-  sim::SimulatorSpec s;
-  s.motion = scenario.motion;
-  s.motion.world = &world;
-  s.gait = scenario.gait;
-  sim::imu_profile_by_name(imu, s.imu);
-  s.joints = sim::hyq_joint_sensors();
-  s.seed = o.seed;
-  s.rate_hz = o.rate_hz;
-  s.errors = o.errors;
-  if (!o.vibration) s.vibration = sim::ImpactVibration::none();
-  sim::RobotSimulator simulator(cfg.robot, cfg.nominal_q, s);
+/// A VO window waiting for its arrival tick.
+struct InFlight {
+  long attach_tick = 0;
+  Correction correction;
+};
 
-  EstimatorParams p = cfg.estimator;
-  // The filter is told the noise of the IMU it runs with (as a user sets it from the data sheet).
-  p.imu.gyro_noise_density = s.imu.gyro_noise_density;
-  p.imu.accel_noise_density = s.imu.accel_noise_density;
-  // Offline: unlimited re-filtering budget (the oracle of the bounded RT catch-up).
-  p.corrections.max_refilter_steps_per_tick = 1 << 20;
-  Estimator est(cfg.robot, p);
-
-  RunResult r;
-  r.imu = imu;
-  const double duration = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
-  const long n = std::lround(duration * s.rate_hz);
-  r.estimate.reserve(static_cast<std::size_t>(n / 10 + 1));
-  r.truth.reserve(static_cast<std::size_t>(n / 10 + 1));
+/// One estimator run: its estimator, its VO (IMU-LO-VO) and what is accumulated for the result.
+struct Run {
+  RunResult result;
+  std::unique_ptr<Estimator> est;
+  std::unique_ptr<vo::VisualOdometry> vo;
+  std::deque<InFlight> in_flight;
+  std::uint32_t next_sequence = 1;
   double sum_v2 = 0.0;
   long running = 0;
+  BaseStateEstimate published, previous;
+  int measure_ticks = 0;  // > 0: a correction was just attached; its jump is being measured
+  double jump = 0.0, sum_jumps = 0.0;
+  long jumps = 0;
+  double vo_s = 0.0, inliers = 0.0;
+};
+
+Correction to_correction(const vo::VoMeasurement& m, std::uint32_t sequence) {
+  Correction c;
+  c.source = CorrectionSource::kVisualOdometry;
+  c.sequence = sequence;
+  c.t_start_ns = m.t_start_ns;
+  c.t_end_ns = m.t_end_ns;
+  c.translation = m.translation;
+  c.rotation = m.rotation;
+  c.covariance = m.covariance;
+  return c;
+}
+
+}  // namespace
+
+std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
+                                     const std::vector<RunSpec>& specs, const RunOptions& o) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const sim::World world(scenario.world);
+  // One simulator per IMU: the runs of one IMU see the same samples. The base's motion, the
+  // legs and the camera do not depend on the IMU profile, so every simulator has the same truth.
+  std::vector<std::string> imus;
+  for (const RunSpec& s : specs) {
+    if (s.config != "imu-lo" && s.config != "imu-lo-vo")
+      throw std::runtime_error("unknown configuration '" + s.config + "' (imu-lo, imu-lo-vo)");
+    bool known = false;
+    for (const std::string& i : imus) known = known || i == s.imu;
+    if (!known) imus.push_back(s.imu);
+  }
+  std::vector<std::unique_ptr<sim::RobotSimulator>> sims;
+  std::vector<sim::SimulatorSpec> sim_specs;
+  for (const std::string& imu : imus) {
+    sim::SimulatorSpec s;
+    s.motion = scenario.motion;
+    s.motion.world = &world;
+    s.gait = scenario.gait;
+    if (!sim::imu_profile_by_name(imu, s.imu)) throw std::runtime_error("unknown IMU " + imu);
+    s.joints = sim::hyq_joint_sensors();
+    s.seed = o.seed;
+    s.rate_hz = o.rate_hz;
+    s.errors = o.errors;
+    if (!o.vibration) s.vibration = sim::ImpactVibration::none();
+    sim_specs.push_back(s);
+    sims.push_back(std::make_unique<sim::RobotSimulator>(cfg.robot, cfg.nominal_q, s));
+  }
+  const sim::StereoCameraSpec cam_spec =
+      sim::camera_spec_for_size(o.camera_width, o.camera_height, o.camera_rate_hz);
+  std::unique_ptr<sim::StereoCamera> camera;
+  sim::CameraFrame frame;
+
+  std::vector<Run> runs(specs.size());
+  std::vector<std::size_t> sim_of(specs.size());
+  const double duration = o.duration_s > 0.0 ? o.duration_s : scenario.duration_s;
+  const long n = std::lround(duration * o.rate_hz);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    for (std::size_t j = 0; j < imus.size(); ++j)
+      if (imus[j] == specs[i].imu) sim_of[i] = j;
+    const sim::SimulatorSpec& s = sim_specs[sim_of[i]];
+    EstimatorParams p = cfg.estimator;
+    // The filter is told the noise of the IMU it runs with (as a user sets it from the data
+    // sheet).
+    p.imu.gyro_noise_density = s.imu.gyro_noise_density;
+    p.imu.accel_noise_density = s.imu.accel_noise_density;
+    // Offline: unlimited re-filtering budget (the oracle of the bounded RT catch-up).
+    p.corrections.max_refilter_steps_per_tick = 1 << 20;
+    Run& r = runs[i];
+    r.est = std::make_unique<Estimator>(cfg.robot, p);
+    r.result.imu = specs[i].imu;
+    r.result.config = specs[i].config;
+    r.result.estimate.reserve(static_cast<std::size_t>(n / 10 + 1));
+    r.result.truth.reserve(static_cast<std::size_t>(n / 10 + 1));
+    if (specs[i].config == "imu-lo-vo") {
+      if (!camera) camera = std::make_unique<sim::StereoCamera>(cam_spec, world);
+      vo::VoParams vp;
+      vp.depth_noise_k = cam_spec.depth_noise_k;
+      const vo::PinholeCamera pc{cam_spec.width, cam_spec.height, cam_spec.fx,
+                                 cam_spec.fy,    cam_spec.cx,     cam_spec.cy};
+      r.vo = std::make_unique<vo::VisualOdometry>(
+          pc, vo::CameraMounting{cam_spec.R_base_cam, cam_spec.t_base_cam}, vp);
+    }
+  }
+  const long latency_ticks = std::lround(o.vo_latency_s * o.rate_hz);
+  long next_frame = 0;
+  auto frame_tick = [&](long i) {
+    return std::lround(static_cast<double>(i) * o.rate_hz / o.camera_rate_hz);
+  };
+  double distance = 0.0;
   Vec3 last_true = Vec3::Zero();
   bool have_last = false;
+  bool any_running = false;
   for (long k = 0; k < n; ++k) {
-    const sim::SimSample& smp = simulator.step();
-    BaseStateEstimate published;
-    est.tick(smp.imu, smp.joints, [&](const BaseStateEstimate& e) { published = e; });
-    if (published.status != EstimatorStatus::kRunning) continue;
-    if (have_last) r.distance_m += (smp.truth.position - last_true).norm();
-    last_true = smp.truth.position;
-    have_last = true;
-    ++running;
-    sum_v2 += (published.velocity - smp.truth.velocity_base).squaredNorm();
-    if (k % 10 == 0) {  // 100 Hz is plenty for 10 s windows and plots
-      r.estimate.push_back({published.time_ns, published.position, published.orientation});
-      r.truth.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
+    std::vector<const sim::SimSample*> samples(sims.size());
+    for (std::size_t j = 0; j < sims.size(); ++j) samples[j] = &sims[j]->step();
+    const sim::SimSample& truth_sample = *samples.front();
+    const bool render = camera && k == frame_tick(next_frame);
+    if (render) {
+      ++next_frame;
+      sim::render_at_sample(*camera, *sims.front(), cfg.robot, truth_sample.truth,
+                            sims.front()->time_s(), frame);
+    }
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      Run& r = runs[i];
+      const sim::SimSample& smp = *samples[sim_of[i]];
+      r.previous = r.published;
+      r.est->tick(smp.imu, smp.joints, [&](const BaseStateEstimate& e) { r.published = e; });
+      // Corrections that arrive by now reach the estimator after this tick.
+      while (!r.in_flight.empty() && r.in_flight.front().attach_tick <= k) {
+        const AttachResult a = r.est->attach_correction(r.in_flight.front().correction);
+        r.in_flight.pop_front();
+        if (a == AttachResult::kAttached) {
+          ++r.result.vo.attached;
+          r.measure_ticks = 3;
+          r.jump = 0.0;
+        } else {
+          ++r.result.vo.refused;
+        }
+      }
+      if (r.published.status != EstimatorStatus::kRunning) continue;
+      any_running = true;
+      if (r.measure_ticks > 0 && r.previous.status == EstimatorStatus::kRunning) {
+        // How far the published position moved beyond what the previous one predicts.
+        const Vec3 predicted =
+            r.previous.position + r.previous.orientation * r.previous.velocity * (1.0 / o.rate_hz);
+        r.jump = std::max(r.jump, (r.published.position - predicted).norm());
+        if (--r.measure_ticks == 0) {
+          r.sum_jumps += r.jump;
+          ++r.jumps;
+        }
+      }
+      ++r.running;
+      r.sum_v2 += (r.published.velocity - smp.truth.velocity_base).squaredNorm();
+      if (k % 10 == 0) {  // 100 Hz is plenty for 10 s windows and plots
+        r.result.estimate.push_back(
+            {r.published.time_ns, r.published.position, r.published.orientation});
+        r.result.truth.push_back({smp.truth.time_ns, smp.truth.position, smp.truth.orientation});
+      }
+      if (render && r.vo) {
+        // The state stream at the capture time is the VO's prior.
+        const vo::BasePosePrior prior{r.published.orientation, r.published.position};
+        const cv::Mat grey(frame.height, frame.width, CV_8UC1, frame.grey.data());
+        const cv::Mat depth(frame.height, frame.width, CV_32FC1, frame.depth.data());
+        std::optional<vo::VoMeasurement> m;
+        const auto t0 = std::chrono::steady_clock::now();
+        const vo::FrameReport fr = r.vo->process(frame.capture_time_ns, grey, depth, &prior, m);
+        r.vo_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ++r.result.vo.frames;
+        if (fr.outcome == vo::FrameOutcome::kTracked) {
+          ++r.result.vo.tracked;
+          r.inliers += fr.inliers;
+        }
+        if (vo::is_failure(fr.outcome)) ++r.result.vo.failed;
+        if (m) {
+          ++r.result.vo.windows;
+          r.in_flight.push_back({k + latency_ticks, to_correction(*m, r.next_sequence++)});
+        }
+      }
+    }
+    if (any_running) {
+      if (have_last) distance += (truth_sample.truth.position - last_true).norm();
+      last_true = truth_sample.truth.position;
+      have_last = true;
     }
   }
-  // The estimator's world starts at the base's first position and heading (its own origin);
-  // both worlds are gravity-aligned, so a yaw and a translation from the first running sample
-  // express the estimate in the truth's world (an attitude error of the estimate stays one).
-  // Eq. 11, the plots and the TUM files then compare poses in one frame; DDT, ATE and RPE do
-  // not depend on it.
-  if (!r.estimate.empty()) {
-    const double dyaw =
-        eval::yaw_of(r.truth.front().orientation) - eval::yaw_of(r.estimate.front().orientation);
-    const Quat dq(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
-    const Vec3 dp = r.truth.front().position - dq * r.estimate.front().position;
-    for (eval::PosePoint& e : r.estimate) {
-      e.position = dq * e.position + dp;
-      e.orientation = (dq * e.orientation).normalized();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  std::vector<RunResult> out;
+  for (Run& run : runs) {
+    RunResult& r = run.result;
+    // The estimator's world starts at the base's first position and heading (its own origin);
+    // both worlds are gravity-aligned, so a yaw and a translation from the first running sample
+    // express the estimate in the truth's world (an attitude error of the estimate stays one).
+    // Eq. 11, the plots and the TUM files then compare poses in one frame; DDT, ATE and RPE do
+    // not depend on it.
+    if (!r.estimate.empty()) {
+      const double dyaw =
+          eval::yaw_of(r.truth.front().orientation) - eval::yaw_of(r.estimate.front().orientation);
+      const Quat dq(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
+      const Vec3 dp = r.truth.front().position - dq * r.estimate.front().position;
+      for (eval::PosePoint& e : r.estimate) {
+        e.position = dq * e.position + dp;
+        e.orientation = (dq * e.orientation).normalized();
+      }
     }
+    r.duration_s = duration;
+    r.distance_m = distance;
+    r.ddt = eval::drift_per_distance_traveled(r.estimate, r.truth);
+    r.ate = eval::absolute_trajectory_error(r.estimate, r.truth);
+    r.rpe = eval::relative_pose_error(r.estimate, r.truth, 1.0);
+    // Eq. 11 once per full laser sweep: half a spindle revolution (paper §V-C).
+    r.eq11 = eval::pose_errors_eq11(r.estimate, r.truth, 30.0 / scenario.lidar_rpm);
+    r.velocity_rms =
+        run.running > 0 ? std::sqrt(run.sum_v2 / static_cast<double>(run.running)) : 0.0;
+    r.counters = run.est->counters();
+    r.wall_s = wall;
+    r.correction_magnitude_m = run.jumps > 0 ? run.sum_jumps / static_cast<double>(run.jumps) : 0.0;
+    if (r.vo.frames > 0) r.vo.vo_ms_per_frame = 1e3 * run.vo_s / static_cast<double>(r.vo.frames);
+    if (r.vo.tracked > 0) r.vo.mean_inliers = run.inliers / static_cast<double>(r.vo.tracked);
+    out.push_back(std::move(r));
   }
-  r.duration_s = duration;
-  r.ddt = eval::drift_per_distance_traveled(r.estimate, r.truth);
-  r.ate = eval::absolute_trajectory_error(r.estimate, r.truth);
-  r.rpe = eval::relative_pose_error(r.estimate, r.truth, 1.0);
-  // Eq. 11 once per full laser sweep: half a spindle revolution (paper §V-C).
-  r.eq11 = eval::pose_errors_eq11(r.estimate, r.truth, 30.0 / scenario.lidar_rpm);
-  r.velocity_rms = running > 0 ? std::sqrt(sum_v2 / static_cast<double>(running)) : 0.0;
-  r.counters = est.counters();
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  return r;
+  return out;
+}
+
+RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
+                       const std::string& imu, const RunOptions& options) {
+  return run_scenarios(cfg, scenario, {RunSpec{imu, "imu-lo"}}, options).front();
 }
 
 }  // namespace legato::tools

@@ -1,8 +1,11 @@
 #pragma once
-// One scenario through the estimator, offline: the simulator's 1 kHz IMU and joint samples go
+// Scenarios through the estimator, offline: the simulator's 1 kHz IMU and joint samples go
 // through the same rt_core Estimator the RT binary runs (unlimited re-filtering budget), and what
 // is kept is the online estimate, the state published to the controller at each tick (paper
-// Fig. 6, right), beside the ground truth.
+// Fig. 6, right), beside the ground truth. With VO, the simulated stereo head is rendered and run
+// through legato's VO (perception_link/vo) with the online estimate at each capture as its prior
+// (the state stream); each window reaches the estimator at capture + 125 ms + 42 ms (Table I:
+// the stereo's latency and the VO's integration latency), never at its capture time.
 #include <string>
 #include <vector>
 
@@ -21,6 +24,28 @@ struct RunOptions {
   sim::LegErrors errors{};
   bool vibration = true;
   double rate_hz = 1000.0;  // IMU and joint sample rate (the paper's 1 kHz)
+  // The stereo head of the VO runs.
+  int camera_width = 512;
+  int camera_height = 512;
+  double camera_rate_hz = 10.0;
+  double vo_latency_s = 0.125 + 0.042;  // capture to the estimator (Table I)
+};
+
+/// One run: an IMU ("mems" or "fog") and a sensor configuration ("imu-lo" or "imu-lo-vo").
+struct RunSpec {
+  std::string imu;
+  std::string config = "imu-lo";
+};
+
+struct VoRunStatistics {
+  long frames = 0;
+  long tracked = 0;
+  long failed = 0;    // dark, blurred, no depth, too few inliers, high reprojection
+  long windows = 0;   // measurements sent
+  long attached = 0;  // accepted by the estimator
+  long refused = 0;   // refused by the estimator (any AttachResult but kAttached)
+  double mean_inliers = 0.0;
+  double vo_ms_per_frame = 0.0;
 };
 
 struct RunResult {
@@ -28,17 +53,26 @@ struct RunResult {
   std::string imu;
   double duration_s = 0.0;  // simulated
   double distance_m = 0.0;  // path integral of the true base
-  double wall_s = 0.0;      // simulation + estimation
+  double wall_s = 0.0;      // simulation + estimation (+ rendering and VO: shared by the runs)
   eval::DdtResult ddt;
   eval::AbsoluteTrajectoryError ate;
   eval::RelativePoseError rpe;  // over 1 s
   eval::PoseErrorSummary eq11;  // one per full laser sweep (Experiment 2)
   double velocity_rms = 0.0;    // m/s, base frame
   EstimatorCounters counters;
+  VoRunStatistics vo;
+  /// Mean distance by which the applied corrections moved the published position (m per
+  /// correction, from the tick before the correction reached the estimator to when its
+  /// re-filtering reached the head); 0 without corrections.
+  double correction_magnitude_m = 0.0;
   std::vector<eval::PosePoint> estimate, truth;  // 100 Hz
 };
 
-/// Runs `scenario` with the IMU profile `imu` ("mems" or "fog").
+/// Runs `scenario` once per spec, all in one pass (one simulator per IMU, one camera).
+std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
+                                     const std::vector<RunSpec>& specs, const RunOptions& options);
+
+/// Runs `scenario` with the IMU profile `imu` ("mems" or "fog"), IMU-LO.
 RunResult run_scenario(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
                        const std::string& imu, const RunOptions& options);
 

@@ -33,6 +33,7 @@ Eigen::Matrix<double, kStateDim, 1> half_process_noise(double dt, const ImuNoise
                                                        bool estimate_biases) {
   Eigen::Matrix<double, kStateDim, 1> q = Eigen::Matrix<double, kStateDim, 1>::Zero();
   const double h = 0.5 * dt;
+  q.segment<3>(kPos).setConstant(h * n.position_random_walk * n.position_random_walk);
   q.segment<3>(kVel).setConstant(h * n.accel_noise_density * n.accel_noise_density);
   q.segment<3>(kAtt).setConstant(h * n.gyro_noise_density * n.gyro_noise_density);
   if (estimate_biases) {

@@ -50,6 +50,7 @@ TEST(Consistency, AverageNeesInsideChiSquaredBounds) {
     p.imu.accel_bias_random_walk = s.imu.accel_bias_random_walk;
     p.leg_odometry.joint_velocity_noise = s.joints.velocity_sigma;
     p.leg_odometry.sigma0 = 1e-4;  // no unmodelled error in this simulation
+    p.imu.position_random_walk = 0.0;
     p.leg_odometry.spread_gain = 0.0;
     p.leg_odometry.impact_sigma = 0.0;
     p.gating.chi2_3dof = 1e9;

@@ -10,6 +10,12 @@ struct ImuNoiseParams {
   double accel_noise_density = 9.8e-4;   // m/s^2/sqrt(Hz)   (velocity random walk)
   double gyro_bias_random_walk = 1e-6;   // rad/s^2/sqrt(Hz)
   double accel_bias_random_walk = 1e-5;  // m/s^3/sqrt(Hz)
+  /// Not an IMU figure: a random walk on position (m/sqrt(s)) for the slow errors of the
+  /// proprioceptive position that the white leg-odometry noise does not describe (feet settling,
+  /// compliance, slips: centimetres over seconds). It lets delayed VO and AICP corrections move
+  /// the estimate by what they measure; it changes nothing without them (position is not
+  /// observed by leg odometry). 0: a perfect model.
+  double position_random_walk = 0.0;
 };
 
 /// Plausibility limits of one IMU sample: beyond them the frame is corrupt and is refused.
