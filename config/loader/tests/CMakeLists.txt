@@ -1,7 +1,7 @@
 # Tests of legato_config and legato-config-check (ctest label: unit).
 legato_add_test(NAME legato_config_tests
   SOURCES load_examples_test.cpp config_errors_test.cpp drivers_section_test.cpp
-          link_section_test.cpp
+          link_section_test.cpp perception_config_test.cpp
   LIBS legato_config
   LABELS unit)
 

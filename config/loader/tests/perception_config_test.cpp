@@ -1,0 +1,73 @@
+// legato-perception's config file: the shipped example, the defaults, the perception end's
+// source id, and mistakes reported with their line and key.
+#include "legato/config/perception_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace legato::config {
+namespace {
+
+std::string load_error(const std::string& yaml) {
+  try {
+    load_perception_config_from_string(yaml, "p.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(PerceptionConfig, ShippedExampleLoads) {
+  const PerceptionConfig c =
+      load_perception_config(std::string(LEGATO_SOURCE_DIR) + "/config/perception.yaml");
+  EXPECT_TRUE(c.link.enabled);
+  EXPECT_EQ(c.link.source_id, 2);
+  EXPECT_EQ(c.link.bind_port, 17001);
+  EXPECT_EQ(c.link.key_file, std::string(LEGATO_SOURCE_DIR) + "/config/link.key");
+  EXPECT_DOUBLE_EQ(c.vo.window_s, 2.5);
+  EXPECT_TRUE(c.depth_noise_from_source);
+  ASSERT_TRUE(c.has_mounting);
+  // The optical axis (camera z) looks forward and 15 deg down in the base frame.
+  const Vec3 axis = c.R_base_cam.col(2);
+  EXPECT_NEAR(axis.x(), std::cos(15.0 * M_PI / 180.0), 1e-12);
+  EXPECT_NEAR(axis.z(), -std::sin(15.0 * M_PI / 180.0), 1e-12);
+  EXPECT_NEAR(c.R_base_cam.col(0).y(), -1.0, 1e-12);  // image right = base right
+}
+
+TEST(PerceptionConfig, DefaultsWithoutSections) {
+  const PerceptionConfig c = load_perception_config_from_string("vo: {}\n", "p.yaml");
+  EXPECT_FALSE(c.link.enabled);
+  EXPECT_EQ(c.link.source_id, 2);
+  EXPECT_EQ(c.vo.target_features, vo::VoParams{}.target_features);
+  EXPECT_FALSE(c.has_mounting);
+  const PerceptionConfig d =
+      load_perception_config_from_string("link: {source_id: 7}\nvo: {depth_noise_k: 0.01}\n", "p");
+  EXPECT_EQ(d.link.source_id, 7);
+  EXPECT_FALSE(d.depth_noise_from_source);
+  EXPECT_DOUBLE_EQ(d.vo.depth_noise_k, 0.01);
+}
+
+TEST(PerceptionConfig, MistakesNameTheirLineAndKey) {
+  EXPECT_NE(load_error("vo:\n  window_s: 40\n").find("p.yaml:2: vo.window_s: must be at most 30"),
+            std::string::npos)
+      << load_error("vo:\n  window_s: 40\n");
+  EXPECT_NE(load_error("vo:\n  min_inliers: 2\n").find("p.yaml:2: vo.min_inliers"),
+            std::string::npos);
+  EXPECT_NE(load_error("vo:\n  min_inliers: 200\n")
+                .find("vo.keyframe_min_inliers: must be at "
+                      "least min_inliers"),
+            std::string::npos)
+      << load_error("vo:\n  min_inliers: 200\n");
+  EXPECT_NE(load_error("vo:\n  fast: 3\n").find("p.yaml:2"), std::string::npos);
+  EXPECT_NE(load_error("camera_in_base: {xyz: [0, 0]}\n").find("camera_in_base"),
+            std::string::npos);
+  EXPECT_NE(load_error("link:\n  enabled: true\n").find("link.peer_address"), std::string::npos)
+      << load_error("link:\n  enabled: true\n");
+  EXPECT_NE(load_error("robot: {}\n").find("unknown"), std::string::npos)
+      << load_error("robot: {}\n");
+}
+
+}  // namespace
+}  // namespace legato::config
