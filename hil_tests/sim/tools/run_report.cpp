@@ -132,8 +132,9 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
   }
   std::fprintf(out,
                "\neq. 11: dT = T_e T_c^-1 at every full laser sweep (%.1f s at %.0f RPM), T_c from "
-               "the ground truth. Real-time factor: simulated / wall-clock seconds of simulation "
-               "+ estimation.\n",
+               "the ground truth. Real-time factor: simulated / wall-clock seconds of the whole "
+               "pass (simulation, estimation and, with IMU-LO-VO, rendering and VO), shared by "
+               "its runs.\n",
                30.0 / sc.lidar_rpm, sc.lidar_rpm);
   for (const auto& r : runs) {
     const auto& c = r.counters;

@@ -36,12 +36,14 @@ void match_features(const FrameFeatures& ref, const FrameFeatures& cur, const Pi
     g.cell = std::max(8, static_cast<int>(std::ceil(radius_px / (1 << l))));
     g.cols = img.cols / g.cell + 1;
     g.rows = img.rows / g.cell + 1;
-    g.cells.assign(static_cast<std::size_t>(g.cols * g.rows), {});
+    const int cells = g.cols * g.rows;
+    g.cells.assign(static_cast<std::size_t>(cells), {});
   }
   for (int i = 0; i < static_cast<int>(cur.features.size()); ++i) {
     const Feature& f = cur.features[static_cast<std::size_t>(i)];
     LevelGrid& g = grids[static_cast<std::size_t>(f.level)];
-    g.cells[static_cast<std::size_t>((f.y / g.cell) * g.cols + f.x / g.cell)].push_back(i);
+    const int cell = (f.y / g.cell) * g.cols + f.x / g.cell;
+    g.cells[static_cast<std::size_t>(cell)].push_back(i);
   }
   std::vector<int> best_cur(ref.features.size(), -1);
   std::vector<int> best_cur_sad(ref.features.size(), INT_MAX);
@@ -64,7 +66,8 @@ void match_features(const FrameFeatures& ref, const FrameFeatures& cur, const Pi
     const int r1 = static_cast<int>(std::floor((py + rad) / g.cell));
     for (int cy = std::max(0, r0); cy <= std::min(g.rows - 1, r1); ++cy) {
       for (int cx = std::max(0, c0); cx <= std::min(g.cols - 1, c1); ++cx) {
-        for (int c : g.cells[static_cast<std::size_t>(cy * g.cols + cx)]) {
+        const int cell = cy * g.cols + cx;
+        for (int c : g.cells[static_cast<std::size_t>(cell)]) {
           const Feature& fc = cur.features[static_cast<std::size_t>(c)];
           const double dx = fc.x - px, dy = fc.y - py;
           if (dx * dx + dy * dy > rad * rad) continue;

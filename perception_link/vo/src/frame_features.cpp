@@ -13,7 +13,8 @@ void extract_patch(const cv::Mat& image, int x, int y, std::array<std::int16_t, 
   for (int r = 0; r < kPatchSize; ++r) {
     const std::uint8_t* row = image.ptr<std::uint8_t>(y - kPatchHalf + r) + (x - kPatchHalf);
     for (int c = 0; c < kPatchSize; ++c) {
-      out[static_cast<std::size_t>(r * kPatchSize + c)] = row[c];
+      const int i = r * kPatchSize + c;
+      out[static_cast<std::size_t>(i)] = row[c];
       sum += row[c];
     }
   }
@@ -87,7 +88,8 @@ void FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& depth, FrameFea
       const int x = static_cast<int>(std::lround(k.pt.x));
       const int y = static_cast<int>(std::lround(k.pt.y));
       if (x < margin || y < margin || x >= img.cols - margin || y >= img.rows - margin) continue;
-      buckets[static_cast<std::size_t>((y / cell) * cols + x / cell)].push_back(i);
+      const int b = (y / cell) * cols + x / cell;
+      buckets[static_cast<std::size_t>(b)].push_back(i);
     }
     const double scale = static_cast<double>(1 << l);
     for (std::vector<int>& b : buckets) {

@@ -85,7 +85,10 @@ std::unique_ptr<FrameSource> open_kitti_source(const std::string& dir, std::stri
   cv::Mat first;
   for (const std::string& n : names) {
     std::string e;
-    first = read_grey(dir + "/image_l/" + n, e);
+    std::string path = dir;
+    path += "/image_l/";
+    path += n;
+    first = read_grey(path, e);
     if (!first.empty()) break;
   }
   if (first.empty()) {

@@ -79,8 +79,10 @@ std::unique_ptr<FrameSource> open_legato_source(const std::string& dir, std::str
     }
     for (int i = 0; i < 3; ++i) {
       info.mounting.t_base_cam[i] = t[static_cast<std::size_t>(i)];
-      for (int j = 0; j < 3; ++j)
-        info.mounting.R_base_cam(i, j) = R[static_cast<std::size_t>(3 * i + j)];
+      for (int j = 0; j < 3; ++j) {
+        const int k = 3 * i + j;
+        info.mounting.R_base_cam(i, j) = R[static_cast<std::size_t>(k)];
+      }
     }
   } catch (const YAML::Exception& e) {
     error = dir + "/dataset.yaml: " + e.what();
