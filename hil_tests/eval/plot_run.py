@@ -144,7 +144,8 @@ def plot_all(out_dir, scenario, runs):
     ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{scenario}: top view")
     save(fig, out_dir, "top_view.png", ax)
 
-    fig, axes = plt.subplots(2, len(runs), figsize=FIGSIZE, sharex="col", squeeze=False)
+    width = max(FIGSIZE[0], 3.5 * len(runs))  # four runs (two IMUs x IMU-LO, IMU-LO-VO) side by side
+    fig, axes = plt.subplots(2, len(runs), figsize=(width, FIGSIZE[1]), sharex="col", squeeze=False)
     for col, r in enumerate(runs):
         est, gt, top, bottom = r["est"], r["gt"], axes[0, col], axes[1, col]
         err = est[:, 1:4] - gt[:, 1:4]
@@ -153,7 +154,7 @@ def plot_all(out_dir, scenario, runs):
         for i, name in enumerate(["x", "y", "z"]):
             top.plot(d[:, 0], d[:, 1 + i], lw=1, label=name)
         top.plot(d[:, 0], d[:, 4], color="black", lw=1.5, label="norm")
-        top.set(ylabel="position error [m]", title=f"{r['label']}: estimate - truth")
+        top.set(ylabel="position error [m]", title=f"{r['label']}:\nestimate - truth")
         bottom.plot(d[:, 0], d[:, 5], color=COLOURS[r["imu"]], lw=1, label="yaw")
         bottom.set(xlabel="time [s]", ylabel="yaw error [deg]")
     fig.suptitle(f"{scenario}: error over time")
