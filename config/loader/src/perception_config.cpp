@@ -50,7 +50,13 @@ void read_vo(const MapReader& m, PerceptionConfig& c) {
   p.keyframe_inlier_fraction =
       m.number_or("keyframe_inlier_fraction", p.keyframe_inlier_fraction, Bound::kUnitInterval);
   p.window_s = m.number_or("window_s", p.window_s, Bound::kPositive);
-  if (p.window_s > 30.0) m.fail_at("window_s", "must be at most 30 s (the estimator's history)");
+  // At least 1 s: correction ids start at the wall clock in seconds, one per window, so that a
+  // restarted process begins above every id the previous one used. At most 9 s: a window must
+  // fit in legato's history (estimator.history_span_s, 10 s by default) with its latency.
+  if (p.window_s < 1.0 || p.window_s > 9.0)
+    m.fail_at("window_s",
+              "must be in [1, 9] s (at most legato's estimator.history_span_s minus the link "
+              "latency)");
   p.min_pixel_sigma = m.number_or("min_pixel_sigma", p.min_pixel_sigma, Bound::kNonNegative);
   p.covariance_inflation =
       m.number_or("covariance_inflation", p.covariance_inflation, Bound::kPositive);

@@ -50,9 +50,10 @@ TEST(PerceptionConfig, DefaultsWithoutSections) {
 }
 
 TEST(PerceptionConfig, MistakesNameTheirLineAndKey) {
-  EXPECT_NE(load_error("vo:\n  window_s: 40\n").find("p.yaml:2: vo.window_s: must be at most 30"),
+  EXPECT_NE(load_error("vo:\n  window_s: 40\n").find("p.yaml:2: vo.window_s: must be in [1, 9] s"),
             std::string::npos)
       << load_error("vo:\n  window_s: 40\n");
+  EXPECT_NE(load_error("vo:\n  window_s: 0.5\n").find("vo.window_s"), std::string::npos);
   EXPECT_NE(load_error("vo:\n  min_inliers: 2\n").find("p.yaml:2: vo.min_inliers"),
             std::string::npos);
   EXPECT_NE(load_error("vo:\n  min_inliers: 200\n")

@@ -28,7 +28,9 @@ assert isinstance(run["yaw_drift_deg_per_s"], (int, float))
 assert run["realtime_factor"] > 1.0
 vo = [r for r in d["runs"] if r["config"] == "imu-lo-vo"]
 assert len(vo) == 1 and vo[0]["imu"] == "fog" and vo[0]["dir"] == "fog-imu-lo-vo", d["runs"]
-assert vo[0]["vo"]["windows"] >= 5 and vo[0]["vo"]["attached"] == vo[0]["vo"]["windows"], vo[0]
+v = vo[0]["vo"]
+assert v["windows"] >= 5 and v["attached"] + v["refused"] + v["pending"] == v["windows"], v
+assert v["refused"] == 0 and v["attached"] >= v["windows"] - 1, v
 assert vo[0]["correction_magnitude_m"] > 0.0, vo[0]
 # The VO windows bring the drift down (paper Table II: 3.27 -> 1.67 cm/m).
 assert vo[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (vo[0], run)

@@ -151,10 +151,11 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
     if (r.vo.frames == 0) continue;
     std::fprintf(out,
                  "VO %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached, "
-                 "%ld refused by the estimator; %.0f inliers per frame, %.1f ms per frame; "
+                 "%ld refused by the estimator, %ld still in flight at the end; %.0f inliers per "
+                 "frame, %.1f ms per frame; "
                  "corrections moved the published position by %.2f cm on average\n",
                  r.imu.c_str(), r.vo.frames, r.vo.tracked, r.vo.failed, r.vo.windows, r.vo.attached,
-                 r.vo.refused, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
+                 r.vo.refused, r.vo.pending, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
                  100.0 * r.correction_magnitude_m);
   }
 }
@@ -195,8 +196,8 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"vo\":{\"frames\":" << r.vo.frames << ",\"tracked\":" << r.vo.tracked
         << ",\"failed\":" << r.vo.failed << ",\"windows\":" << r.vo.windows
         << ",\"attached\":" << r.vo.attached << ",\"refused\":" << r.vo.refused
-        << ",\"mean_inliers\":" << r.vo.mean_inliers << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame
-        << "}"
+        << ",\"pending\":" << r.vo.pending << ",\"mean_inliers\":" << r.vo.mean_inliers
+        << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame << "}"
         << ",\"velocity_rms_m_per_s\":" << r.velocity_rms << ",\"wall_s\":" << r.wall_s
         << ",\"realtime_factor\":" << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0)
         << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated

@@ -233,6 +233,7 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     r.counters = run.est->counters();
     r.wall_s = wall;
     r.correction_magnitude_m = run.jumps > 0 ? run.sum_jumps / static_cast<double>(run.jumps) : 0.0;
+    r.vo.pending = static_cast<long>(run.in_flight.size());
     if (r.vo.frames > 0) r.vo.vo_ms_per_frame = 1e3 * run.vo_s / static_cast<double>(r.vo.frames);
     if (r.vo.tracked > 0) r.vo.mean_inliers = run.inliers / static_cast<double>(r.vo.tracked);
     out.push_back(std::move(r));

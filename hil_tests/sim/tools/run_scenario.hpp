@@ -44,6 +44,7 @@ struct VoRunStatistics {
   long windows = 0;   // measurements sent
   long attached = 0;  // accepted by the estimator
   long refused = 0;   // refused by the estimator (any AttachResult but kAttached)
+  long pending = 0;   // still on their way when the run ended (the last 167 ms)
   double mean_inliers = 0.0;
   double vo_ms_per_frame = 0.0;
 };

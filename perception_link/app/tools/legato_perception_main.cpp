@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -213,7 +214,12 @@ int main(int argc, char** argv) {
   vo::FrameOutcome last_failure = vo::FrameOutcome::kTracked;
   vo::SourceFrame frame;
   while (!g_stop.load()) {
-    const vo::ReadResult res = source->next(frame, error);
+    vo::ReadResult res = vo::ReadResult::kSkipped;
+    try {
+      res = source->next(frame, error);
+    } catch (const cv::Exception& e) {  // a decoder or SGBM failure on a damaged frame
+      error = std::string("OpenCV: ") + e.what();
+    }
     if (res == vo::ReadResult::kEnd) break;
     if (res == vo::ReadResult::kSkipped) {
       ++skipped;
@@ -231,12 +237,29 @@ int main(int argc, char** argv) {
       if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
     }
     vo::BasePosePrior prior;
-    const bool has_prior = endpoint && states.pose_at(frame.capture_ns + offset_ns, prior);
+    bool has_prior = false;
+    if (endpoint) {
+      // The state at the capture time arrives a few ms after it (legato's tick, the stream's
+      // 5 ms period, the network): wait for it, at most one state gap.
+      const std::int64_t capture = frame.capture_ns + offset_ns;
+      const std::int64_t give_up = monotonic_ns() + perception::StatePriorBuffer::kMaxGapNs;
+      while (states.latest_ns() < capture && monotonic_ns() < give_up && !g_stop.load())
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      has_prior = states.pose_at(capture, prior);
+    }
     with_prior += has_prior ? 1 : 0;
     std::optional<vo::VoMeasurement> m;
     const auto t0 = std::chrono::steady_clock::now();
-    const vo::FrameReport r = odometry.process(frame.capture_ns, frame.grey, frame.depth,
-                                               has_prior ? &prior : nullptr, m);
+    vo::FrameReport r;
+    try {
+      r = odometry.process(frame.capture_ns, frame.grey, frame.depth, has_prior ? &prior : nullptr,
+                           m);
+    } catch (const cv::Exception& e) {  // not expected: the VO checks its input first
+      ++refused;
+      std::fprintf(stderr, "legato-perception: frame %s refused: OpenCV: %s\n", frame.name.c_str(),
+                   e.what());
+      continue;
+    }
     const double frame_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ms.push_back(frame_ms);

@@ -63,7 +63,7 @@ bool FeatureDetector::depth_at(const cv::Mat& depth, const Eigen::Vector2d& uv, 
 void FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& depth, FrameFeatures& out) {
   const int levels = std::max(1, params_.pyramid_levels);
   out.pyramid.resize(static_cast<std::size_t>(levels));
-  out.pyramid[0] = grey;
+  out.pyramid[0] = grey.clone();  // the key frame keeps its image: the caller reuses its buffer
   for (int l = 1; l < levels; ++l) {
     cv::pyrDown(out.pyramid[static_cast<std::size_t>(l - 1)],
                 out.pyramid[static_cast<std::size_t>(l)]);

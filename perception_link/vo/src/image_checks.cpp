@@ -31,12 +31,18 @@ Eigen::Matrix3d image_rotation_prior(const cv::Mat& coarse_ref, const cv::Mat& c
                                      const PinholeCamera& camera) {
   constexpr int kWidth = 80;
   const double shrink = std::min(1.0, static_cast<double>(kWidth) / coarse_ref.cols);
+  const cv::Size size(std::max(1, static_cast<int>(std::lround(coarse_ref.cols * shrink))),
+                      std::max(1, static_cast<int>(std::lround(coarse_ref.rows * shrink))));
+  const int max_shift = std::max(2, size.width / 8);
+  // Too small to align (a very wide, short image): no rotation from the images.
+  if (size.width <= 2 * max_shift + 4 || size.height <= 2 * max_shift + 4 ||
+      coarse_cur.size() != coarse_ref.size())
+    return Eigen::Matrix3d::Identity();
   cv::Mat a, b;
-  cv::resize(coarse_ref, a, cv::Size(), shrink, shrink, cv::INTER_AREA);
-  cv::resize(coarse_cur, b, cv::Size(), shrink, shrink, cv::INTER_AREA);
+  cv::resize(coarse_ref, a, size, 0.0, 0.0, cv::INTER_AREA);
+  cv::resize(coarse_cur, b, size, 0.0, 0.0, cv::INTER_AREA);
   cv::GaussianBlur(a, a, cv::Size(5, 5), 1.0);
   cv::GaussianBlur(b, b, cv::Size(5, 5), 1.0);
-  const int max_shift = std::max(2, a.cols / 8);
   const int margin = max_shift;
   double best = std::numeric_limits<double>::max();
   int best_dx = 0, best_dy = 0;

@@ -45,6 +45,7 @@ FrameReport VisualOdometry::fail(FrameReport r) {
   have_key_ = false;
   have_last_ = false;
   have_prev_ = false;
+  have_velocity_ = false;  // the motion before the failure says nothing about the next frames
   ++counters_.outcomes[static_cast<std::size_t>(r.outcome)];
   return r;
 }
@@ -135,7 +136,10 @@ FrameReport VisualOdometry::process(std::int64_t capture_ns, const cv::Mat& grey
     window_min_inliers_ = r.features;
     window_max_reprojection_ = 0.0;
     window_image_prior_ = false;
-    have_last_ = false;
+    // The key is the last frame: the first tracked frame measures the velocity from it.
+    have_last_ = true;
+    key_last_ = UncertainPose{};
+    last_ns_ = capture_ns;
     have_prev_ = false;
     r.outcome = FrameOutcome::kStarted;
     ++counters_.outcomes[static_cast<std::size_t>(r.outcome)];
@@ -168,10 +172,15 @@ FrameReport VisualOdometry::process(std::int64_t capture_ns, const cv::Mat& grey
   window_min_inliers_ = std::min(window_min_inliers_, e.inliers);
   window_max_reprojection_ = std::max(window_max_reprojection_, e.mean_reprojection_px);
   window_image_prior_ = window_image_prior_ || r.used_image_rotation_prior;
+  const bool window_closes =
+      static_cast<double>(capture_ns - window_start_ns_) >= params_.window_s * 1e9;
+  // A window closes on a key frame, so that the next one starts from it with no uncertainty of
+  // its own (its frames' errors relative to one key are correlated: chaining two windows through
+  // a shared key would count that key's error twice, or not at all).
   const bool new_key =
-      e.inliers < params_.keyframe_min_inliers ||
+      window_closes || e.inliers < params_.keyframe_min_inliers ||
       e.inliers < params_.keyframe_inlier_fraction * static_cast<double>(key_.features.size());
-  if (static_cast<double>(capture_ns - window_start_ns_) >= params_.window_s * 1e9) {
+  if (window_closes) {
     VoMeasurement m = to_measurement(start_cur, capture_ns);
     m.t_start_ns = window_start_ns_;
     m.inliers = window_min_inliers_;
@@ -181,7 +190,7 @@ FrameReport VisualOdometry::process(std::int64_t capture_ns, const cv::Mat& grey
     measurement = m;
     ++counters_.measurements;
     window_start_ns_ = capture_ns;
-    start_key_ = new_key ? UncertainPose{} : inverse(key_cur);
+    start_key_ = UncertainPose{};  // this frame becomes the key below
     window_min_inliers_ = e.inliers;
     window_max_reprojection_ = 0.0;
     window_image_prior_ = false;

@@ -13,9 +13,9 @@ namespace legato::perception {
 wire::VoMotion to_vo_motion(const vo::VoMeasurement& m, std::uint32_t correction_id,
                             std::int64_t offset_ns);
 
-/// The first correction id of this process: the wall clock in seconds. A restarted process
-/// starts above every id the previous one used (VO sends one per window, at most a few per
-/// second), so legato never takes its corrections for copies of old ones.
+/// The first correction id of this process: the wall clock in seconds. VO sends one id per
+/// window and a window lasts at least 1 s (vo.window_s), so a restarted process starts above
+/// every id the previous one used and legato never takes its corrections for copies of old ones.
 std::uint32_t first_correction_id();
 
 }  // namespace legato::perception

@@ -1,8 +1,8 @@
 #pragma once
 // Matching a key frame's features into the current frame: each key feature is projected with the
 // motion prior, compared by patch SAD with the current features of its pyramid level inside a
-// window, and only mutual best matches are kept; the match is refined to sub-pixel by a parabola
-// through the SAD of the neighbouring positions.
+// window, and only mutual best matches are kept; the match is refined to sub-pixel by a V
+// (equiangular fit) through the SAD of the neighbouring positions.
 #include <vector>
 
 #include "legato/vo/frame_features.hpp"

@@ -18,7 +18,7 @@ struct VoParams {
   double max_feature_depth_m = 15.0;
   // Matching: SAD of 9 x 9 mean-removed patches inside a window around the predicted position.
   double search_radius_px = 24.0;         // level 0, with a motion prior
-  double search_radius_no_prior_px = 64;  // level 0, first match after a (re)start
+  double search_radius_no_prior_px = 64;  // level 0, no state stream, no velocity yet
   int max_patch_sad = 81 * 24;            // mean absolute difference of 24 grey levels
   // Inliers: maximal clique of matches whose 3D distances agree.
   double clique_tolerance_m = 0.03;
