@@ -106,10 +106,11 @@ play() {
     --imu "$imu" --truth "$truth" --start-delay 1.5 --rate "$RATE" "$@"
 }
 
-# offline CONFIG SECONDS IMU JSON: the same scenario through the estimator offline, same rate.
+# offline CONFIG SECONDS IMU JSON: the same scenario through the estimator offline, same rate;
+# IMU-LO only (the rig plays no camera, and rendering one in the emulated VM would take hours).
 offline() {
   "$BIN/legato-sim" run --scenario exp1 --duration "$2" --imu "$3" --config "$1" --rate "$RATE" \
-    --json "$4" >/dev/null
+    --configs imu-lo --json "$4" >/dev/null
 }
 
 # settle: let legato and the reader work off what is queued (the VM is slow) before stopping.
