@@ -76,15 +76,7 @@ class EurocSource final : public FrameSource {
     const Entry& e = entries_[index_++];
     out.capture_ns = e.t_ns;
     out.name = dir_ + "/mav0/cam0/data/" + e.file;
-    const cv::Mat left = read_grey(out.name, error);
-    if (left.empty()) return ReadResult::kSkipped;
-    const cv::Mat right = read_grey(dir_ + "/mav0/cam1/data/" + e.file, error);
-    if (right.empty()) return ReadResult::kSkipped;
-    if (!stereo_.compute(left, right, out.grey, out.depth, error)) {
-      error = out.name + ": " + error;
-      return ReadResult::kSkipped;
-    }
-    return ReadResult::kFrame;
+    return read_stereo_frame(out.name, dir_ + "/mav0/cam1/data/" + e.file, stereo_, out, error);
   }
 
  private:

@@ -4,6 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "legato/vo/stereo_depth.hpp"
+
 namespace legato::vo {
 
 namespace fs = std::filesystem;
@@ -31,6 +33,37 @@ cv::Mat read_grey(const std::string& path, std::string& error) {
   if (img.channels() == 3) cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
   if (img.channels() == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
   return img;
+}
+
+cv::Mat read_depth16(const std::string& path, double metres_per_unit, const char* format,
+                     std::string& error) {
+  cv::Mat d;
+  try {
+    d = cv::imread(path, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& x) {
+    error = path + ": cannot be decoded (" + x.what() + ")";
+    return {};
+  }
+  if (d.empty() || d.type() != CV_16UC1) {
+    error = path + ": expected a 16-bit depth " + format;
+    return {};
+  }
+  cv::Mat metres;
+  d.convertTo(metres, CV_32FC1, metres_per_unit);
+  return metres;
+}
+
+ReadResult read_stereo_frame(const std::string& left, const std::string& right, StereoDepth& stereo,
+                             SourceFrame& out, std::string& error) {
+  const cv::Mat l = read_grey(left, error);
+  if (l.empty()) return ReadResult::kSkipped;
+  const cv::Mat r = read_grey(right, error);
+  if (r.empty()) return ReadResult::kSkipped;
+  if (!stereo.compute(l, r, out.grey, out.depth, error)) {
+    error = left + ": " + error;
+    return ReadResult::kSkipped;
+  }
+  return ReadResult::kFrame;
 }
 
 std::unique_ptr<FrameSource> open_frame_source(const std::string& dir, const std::string& layout,

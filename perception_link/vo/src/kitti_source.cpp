@@ -30,15 +30,7 @@ class KittiSource final : public FrameSource {
     out.capture_ns = static_cast<std::int64_t>(index_) * 100'000'000;  // 10 Hz
     out.name = dir_ + "/image_l/" + n;
     ++index_;
-    const cv::Mat left = read_grey(dir_ + "/image_l/" + n, error);
-    if (left.empty()) return ReadResult::kSkipped;
-    const cv::Mat right = read_grey(dir_ + "/image_r/" + n, error);
-    if (right.empty()) return ReadResult::kSkipped;
-    if (!stereo_.compute(left, right, out.grey, out.depth, error)) {
-      error = out.name + ": " + error;
-      return ReadResult::kSkipped;
-    }
-    return ReadResult::kFrame;
+    return read_stereo_frame(out.name, dir_ + "/image_r/" + n, stereo_, out, error);
   }
 
  private:

@@ -4,7 +4,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <vector>
 
@@ -32,20 +31,8 @@ class LegatoSource final : public FrameSource {
     out.name = dir_ + "/camera/" + e.grey;
     out.grey = read_grey(out.name, error);
     if (out.grey.empty()) return ReadResult::kSkipped;
-    const std::string dpath = dir_ + "/camera/" + e.depth;
-    cv::Mat d;
-    try {
-      d = cv::imread(dpath, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& x) {
-      error = dpath + ": cannot be decoded (" + x.what() + ")";
-      return ReadResult::kSkipped;
-    }
-    if (d.empty() || d.type() != CV_16UC1) {
-      error = dpath + ": expected a 16-bit depth PGM (mm)";
-      return ReadResult::kSkipped;
-    }
-    d.convertTo(out.depth, CV_32FC1, 0.001);
-    return ReadResult::kFrame;
+    out.depth = read_depth16(dir_ + "/camera/" + e.depth, 0.001, "PGM (mm)", error);
+    return out.depth.empty() ? ReadResult::kSkipped : ReadResult::kFrame;
   }
 
  private:

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <vector>
 
@@ -56,19 +55,8 @@ class TumSource final : public FrameSource {
     out.name = dir_ + "/" + p.rgb;
     out.grey = read_grey(out.name, error);
     if (out.grey.empty()) return ReadResult::kSkipped;
-    cv::Mat d;
-    try {
-      d = cv::imread(dir_ + "/" + p.depth, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception& x) {
-      error = dir_ + "/" + p.depth + ": cannot be decoded (" + x.what() + ")";
-      return ReadResult::kSkipped;
-    }
-    if (d.empty() || d.type() != CV_16UC1) {
-      error = dir_ + "/" + p.depth + ": expected a 16-bit depth PNG";
-      return ReadResult::kSkipped;
-    }
-    d.convertTo(out.depth, CV_32FC1, 1.0 / 5000.0);
-    return ReadResult::kFrame;
+    out.depth = read_depth16(dir_ + "/" + p.depth, 1.0 / 5000.0, "PNG", error);
+    return out.depth.empty() ? ReadResult::kSkipped : ReadResult::kFrame;
   }
 
  private:

@@ -59,5 +59,15 @@ std::unique_ptr<FrameSource> open_tum_source(const std::string& dir, std::string
 
 /// Reads an 8-bit grey image (colour is converted); empty with `error` on failure.
 cv::Mat read_grey(const std::string& path, std::string& error);
+/// Reads a 16-bit depth image as CV_32FC1 metres (`metres_per_unit`: 0.001 for mm, 1/5000 for
+/// TUM); empty with `error` ("<path>: expected a 16-bit depth <format>") on failure.
+cv::Mat read_depth16(const std::string& path, double metres_per_unit, const char* format,
+                     std::string& error);
+
+class StereoDepth;
+/// A stereo source's frame: both images read, then rectified grey and depth from `stereo`.
+/// kSkipped with `error` naming the file when either image cannot be used.
+ReadResult read_stereo_frame(const std::string& left, const std::string& right, StereoDepth& stereo,
+                             SourceFrame& out, std::string& error);
 
 }  // namespace legato::vo
