@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dataset_files.hpp"
 #include "legato/sim/camera_rig.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/spinning_lidar.hpp"
@@ -19,53 +20,9 @@ namespace legato::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-/// An fopen'ed file that closes itself and reports write errors.
-class File {
- public:
-  File(const std::string& path, const char* mode)
-      : path_(path), f_(std::fopen(path.c_str(), mode)) {
-    if (f_ == nullptr) throw std::runtime_error("record_dataset: cannot write " + path);
-  }
-  File(const File&) = delete;
-  File& operator=(const File&) = delete;
-  ~File() {
-    if (f_ != nullptr) std::fclose(f_);
-  }
-  std::FILE* get() { return f_; }
-  void close() {
-    const bool bad = std::ferror(f_) != 0;
-    const bool close_failed = std::fclose(f_) != 0;
-    f_ = nullptr;
-    if (bad || close_failed) throw std::runtime_error("record_dataset: write failed: " + path_);
-  }
-
- private:
-  std::string path_;
-  std::FILE* f_;
-};
-
-void write_pgm8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& px) {
-  File f(path, "wb");
-  std::fprintf(f.get(), "P5\n%d %d\n255\n", w, h);
-  std::fwrite(px.data(), 1, px.size(), f.get());
-  f.close();
-}
-
-void write_pgm16_mm(const std::string& path, int w, int h, const std::vector<float>& depth,
-                    std::vector<std::uint8_t>& scratch) {
-  scratch.resize(depth.size() * 2);
-  for (std::size_t i = 0; i < depth.size(); ++i) {
-    const double mm = std::round(static_cast<double>(depth[i]) * 1000.0);
-    const auto v = static_cast<std::uint16_t>(std::clamp(mm, 0.0, 65535.0));
-    scratch[2 * i] = static_cast<std::uint8_t>(v >> 8);  // PGM 16-bit is big-endian
-    scratch[2 * i + 1] = static_cast<std::uint8_t>(v & 0xff);
-  }
-  File f(path, "wb");
-  std::fprintf(f.get(), "P5\n%d %d\n65535\n", w, h);
-  std::fwrite(scratch.data(), 1, scratch.size(), f.get());
-  f.close();
-}
+using files::File;
+using files::write_pgm16_mm;
+using files::write_pgm8;
 
 void write_f32_le(std::FILE* f, const std::vector<float>& v) {
   for (float x : v) {
@@ -139,19 +96,7 @@ DatasetSummary record_dataset(const RobotModel& model,
       std::fprintf(f, "%s%s", l ? ", " : "",
                    std::string(model.legs[static_cast<std::size_t>(l)].name_view()).c_str());
     std::fprintf(f, "]\n");
-    if (o.camera) {
-      const Mat3& R = cam_spec.R_base_cam;
-      std::fprintf(f,
-                   "camera:\n  width: %d\n  height: %d\n  fx: %.4f\n  fy: %.4f\n  cx: %.4f\n"
-                   "  cy: %.4f\n  baseline_m: %.3f\n  rate_hz: %.2f\n  latency_s: %.3f\n"
-                   "  depth_noise_k: %.5f\n  t_base_cam: [%.4f, %.4f, %.4f]\n"
-                   "  R_base_cam: [%.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f, %.9f]\n",
-                   cam_spec.width, cam_spec.height, cam_spec.fx, cam_spec.fy, cam_spec.cx,
-                   cam_spec.cy, cam_spec.baseline, cam_spec.rate_hz, cam_spec.latency_s,
-                   cam_spec.depth_noise_k, cam_spec.t_base_cam.x(), cam_spec.t_base_cam.y(),
-                   cam_spec.t_base_cam.z(), R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2),
-                   R(2, 0), R(2, 1), R(2, 2));
-    }
+    if (o.camera) files::write_camera_yaml(f, cam_spec);
     if (o.lidar) {
       std::fprintf(f,
                    "lidar:\n  scan_rate_hz: %.1f\n  beams: %d\n  fov_rad: %.9f\n"
@@ -188,7 +133,7 @@ DatasetSummary record_dataset(const RobotModel& model,
     std::filesystem::create_directories(dir + "/camera/grey");
     std::filesystem::create_directories(dir + "/camera/depth");
     frames_f = std::make_unique<File>(dir + "/camera/frames.csv", "w");
-    std::fprintf(frames_f->get(), "index,capture_ns,arrival_ns,ambient,blur_px,grey,depth\n");
+    std::fprintf(frames_f->get(), "%s", files::kFramesCsvHeader);
   }
   if (o.lidar) {
     std::filesystem::create_directories(dir + "/lidar");
@@ -213,6 +158,7 @@ DatasetSummary record_dataset(const RobotModel& model,
     return std::lround(static_cast<double>(i) * s.rate_hz / o.camera_rate_hz);
   };
   const long lidar_every = std::lround(s.rate_hz / lidar_spec.scan_rate_hz);
+  const std::string grey_dir = dir + "/camera/grey/", depth_dir = dir + "/camera/depth/";
   for (long k = 0; k < n; ++k) {
     const SimSample& smp = sim.step();
     const double t = static_cast<double>(k) / s.rate_hz;
@@ -249,15 +195,11 @@ DatasetSummary record_dataset(const RobotModel& model,
     if (o.camera && k == camera_tick(sum.camera_frames)) {
       const auto r0 = Clock::now();
       render_at_sample(camera, sim, model, gt, t, frame);
-      char name[32];
-      std::snprintf(name, sizeof name, "%06ld.pgm", sum.camera_frames);
-      write_pgm8(dir + "/camera/grey/" + name, frame.width, frame.height, frame.grey);
-      write_pgm16_mm(dir + "/camera/depth/" + name, frame.width, frame.height, frame.depth,
-                     scratch);
-      std::fprintf(frames_f->get(), "%ld,%lld,%lld,%.4f,%.3f,grey/%s,depth/%s\n", sum.camera_frames,
-                   static_cast<long long>(frame.capture_time_ns),
-                   static_cast<long long>(frame.arrival_time_ns), frame.ambient, frame.blur_px,
-                   name, name);
+      const std::string name = files::frame_file_name(sum.camera_frames);
+      write_pgm8(grey_dir + name, frame.width, frame.height, frame.grey);
+      write_pgm16_mm(depth_dir + name, frame.width, frame.height, frame.depth, scratch);
+      files::write_frame_row(frames_f->get(), sum.camera_frames, frame.capture_time_ns,
+                             frame.arrival_time_ns, frame.ambient, frame.blur_px);
       ++sum.camera_frames;
       sum.render_s += seconds_since(r0);
     }

@@ -9,15 +9,16 @@
 //                     [--camera-size WxH] [--camera-rate HZ] [--no-camera] [--no-lidar]
 //   legato-sim play   --scenario S --config FILE [--duration S] [--imu mems|fog] [--seed N]
 //                     [--truth FILE] [--start-delay S] [--fault F]... [--no-vibration]
-//                     [--rate HZ]
+//                     [--rate HZ] [--camera-stream DIR [--camera-size WxH] [--camera-rate HZ]]
 // (`run` and `play` take --rate HZ: the IMU and joint sample rate, 1000 by default.)
 //   legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]
 //
 // `play` puts the simulated robot on the CAN interfaces of the config's drivers: section, in real
-// time and in the device protocols (the HIL rig); `hil-compare` scores what a controller read
-// from legato's shared memory against that run's ground truth.
-// `run` evaluates the online estimate (the state published at each tick, paper Fig. 6 right) with
-// the paper's metrics; `record` writes the dataset format of docs/dataset.md.
+// time and in the device protocols (the HIL rig), and with --camera-stream the camera as a live
+// stream for legato-perception (legato/sim/camera_stream.hpp); `hil-compare` scores what a
+// controller read from legato's shared memory against that run's ground truth. `run` evaluates the
+// online estimate (the state published at each tick, paper Fig. 6 right) with the paper's metrics;
+// `record` writes the dataset format of docs/dataset.md.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -55,7 +56,7 @@ struct Options {
   double camera_rate = 10.0;
   std::string configs = "imu-lo,imu-lo-vo";
   bool camera = true, lidar = true;
-  std::string truth, estimate;
+  std::string truth, estimate, camera_stream;
   double start_delay_s = 0.5;
   std::vector<std::string> faults;
   double rate_hz = 1000.0;
@@ -116,6 +117,8 @@ int usage(const std::string& why) {
       "       legato-sim play --scenario S --config FILE [--duration S] [--imu mems|fog]\n"
       "                      [--seed N] [--truth FILE] [--start-delay S] [--fault F]...\n"
       "                      [--rate HZ]   (run takes --rate too; default 1000)\n"
+      "                      [--camera-stream DIR [--camera-size WxH (512x512)]\n"
+      "                      [--camera-rate HZ]]\n"
       "       legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]\n"
       "F: imu-gap@T:D, bus-silent@T:D:BUS, bus-off@T:D:BUS, garbage@T:D:HZ, error-passive@T:D:BUS\n"
       "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, "
@@ -179,6 +182,8 @@ std::string parse(int argc, char** argv, Options& o) {
       o.rate_hz = x;
     } else if (a == "--truth") {
       o.truth = v;
+    } else if (a == "--camera-stream") {
+      o.camera_stream = v;
     } else if (a == "--estimate") {
       o.estimate = v;
     } else if (a == "--fault") {
@@ -262,6 +267,10 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
   po.truth_csv = o.truth;
   po.vibration = o.vibration;
   po.rate_hz = o.rate_hz;
+  po.camera_stream_dir = o.camera_stream;
+  po.camera_width = o.camera_size_given ? o.camera_width : 512;
+  po.camera_height = o.camera_size_given ? o.camera_height : 512;
+  po.camera_rate_hz = o.camera_rate;
   for (const std::string& text : o.faults) {
     tools::PlayFault f{};
     if (const std::string why = tools::parse_play_fault(text, cfg, f); !why.empty())
@@ -274,6 +283,10 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
       "%ld send failures, %ld late ticks (max %.2f ms)\n",
       scenario.name.c_str(), duration, r.distance_m, r.samples, r.frames_sent, r.garbage_sent,
       r.send_failures, r.late_ticks, r.max_lateness_ms);
+  if (!po.camera_stream_dir.empty())
+    std::printf(
+        "legato-sim play: camera stream %s: %ld frames published (rendered ahead in %.1f s)\n",
+        po.camera_stream_dir.c_str(), r.camera_frames, r.render_s);
   return 0;
 }
 

@@ -1,17 +1,26 @@
 #include "play_can.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <time.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <random>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include "legato/drivers/bus_factory.hpp"
 #include "legato/drivers/device_encoders.hpp"
 #include "legato/drivers/socketcan_bus.hpp"
+#include "legato/sim/camera_rig.hpp"
+#include "legato/sim/camera_stream.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/world.hpp"
 
@@ -49,6 +58,12 @@ void sleep_until(TimeNs t) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
 }
+
+/// A frame of the camera stream: rendered at sample `tick`, written ahead, published later.
+struct StreamFrame {
+  long tick;
+  double ambient, blur_px;
+};
 
 bool active(const PlayFault& f, double t) { return t >= f.start_s && t < f.start_s + f.duration_s; }
 
@@ -102,8 +117,32 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
   const long n = std::lround(o.duration_s * s.rate_hz);
   std::vector<Tick> ticks(static_cast<std::size_t>(n));
   PlayResult r;
+  // The camera, when streamed: rendered here from the true state (as `legato-sim record` does),
+  // its images written ahead; only the rows of frames.csv are published in real time.
+  std::optional<sim::CameraStreamWriter> stream;
+  std::optional<sim::StereoCamera> camera;
+  std::vector<StreamFrame> stream_frames;
+  sim::CameraFrame frame;
+  double latency_s = 0.0;
+  if (!o.camera_stream_dir.empty()) {
+    sim::StereoCameraSpec spec =
+        sim::camera_spec_for_size(o.camera_width, o.camera_height, o.camera_rate_hz);
+    spec.seed = o.seed ^ 0x63616dULL;
+    latency_s = spec.latency_s;
+    stream.emplace(o.camera_stream_dir, spec);
+    camera.emplace(spec, world);
+  }
+  auto camera_tick = [&](long i) {
+    return std::lround(static_cast<double>(i) * s.rate_hz / o.camera_rate_hz);
+  };
+  const auto render0 = std::chrono::steady_clock::now();
   for (long k = 0; k < n; ++k) {
     const sim::SimSample& smp = simulator.step();
+    if (camera && k == camera_tick(static_cast<long>(stream_frames.size()))) {
+      sim::render_at_sample(*camera, simulator, cfg.robot, smp.truth, simulator.time_s(), frame);
+      stream->write_images(static_cast<long>(stream_frames.size()), frame);
+      stream_frames.push_back({k, frame.ambient, frame.blur_px});
+    }
     Tick& t = ticks[static_cast<std::size_t>(k)];
     t.imu = smp.imu;
     t.joints = smp.joints;
@@ -112,6 +151,9 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     if (k > 0)
       r.distance_m += (t.position - ticks[static_cast<std::size_t>(k - 1)].position).norm();
   }
+
+  if (camera)
+    r.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - render0).count();
 
   // 2. Open the buses (sending side: no filters, no error frames).
   const drivers::DeviceEncoders encoders(cfg.drivers);
@@ -151,6 +193,43 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
   frames.reserve(64);
   std::vector<drivers::CanFrame> batch;
   batch.reserve(64);
+  // The camera stream's publisher: a thread of normal priority (the player runs at SCHED_FIFO;
+  // threads inherit it), each row at the frame's arrival time on CLOCK_MONOTONIC.
+  std::thread publisher;
+  std::atomic<bool> abandon{false};  // the play failed: stop publishing
+  if (stream) {
+    stream->open();
+    publisher = std::thread([&] {
+      const sched_param normal{};
+      pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+      const auto latency_ns = static_cast<TimeNs>(std::llround(latency_s * 1e9));
+      for (std::size_t i = 0; i < stream_frames.size(); ++i) {
+        const StreamFrame& f = stream_frames[i];
+        const TimeNs capture = t0 + f.tick * period;
+        for (TimeNs now = drivers::monotonic_now_ns(); now < capture + latency_ns && !abandon;
+             now = drivers::monotonic_now_ns())
+          sleep_until(std::min(capture + latency_ns, now + kNs / 10));
+        if (abandon) return;
+        stream->publish(static_cast<long>(i), capture, capture + latency_ns, f.ambient, f.blur_px);
+        ++r.camera_frames;
+      }
+    });
+  }
+  // Joins the publisher however the play ends (a send that throws included), then ends the
+  // stream (abandoned when the play failed).
+  struct PublisherJoin {
+    std::thread& t;
+    std::atomic<bool>& abandon;
+    std::optional<sim::CameraStreamWriter>& w;
+    void operator()() {
+      if (t.joinable()) t.join();
+      if (w) w->finish();
+    }
+    ~PublisherJoin() {
+      abandon = true;
+      (*this)();
+    }
+  } join_publisher{publisher, abandon, stream};
   for (long k = 0; k < n; ++k) {
     const TimeNs due = t0 + k * period;
     sleep_until(due);
@@ -235,6 +314,8 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     }
     ++r.samples;
   }
+
+  join_publisher();  // the last frames arrive up to the camera's latency after the last sample
 
   // 4. Ground truth, stamped with the send time of each IMU sample (the clock legato maps the
   // device's sample time onto).

@@ -33,6 +33,11 @@ struct PlayOptions {
   std::vector<PlayFault> faults;
   bool vibration = true;
   double rate_hz = 1000.0;  // IMU and joint sample rate
+  // The camera as a live stream for legato-perception (legato/sim/camera_stream.hpp): rendered
+  // before playing, each frame published at its arrival time. Empty: no camera.
+  std::string camera_stream_dir;
+  int camera_width = 512, camera_height = 512;
+  double camera_rate_hz = 10.0;
 };
 
 struct PlayResult {
@@ -43,6 +48,8 @@ struct PlayResult {
   long late_ticks = 0;  // ticks sent more than 1 ms after their time (the player fell behind)
   double max_lateness_ms = 0.0;
   double distance_m = 0.0;
+  long camera_frames = 0;  // published to the camera stream
+  double render_s = 0.0;   // wall-clock seconds spent rendering them (before playing)
 };
 
 /// Simulates the whole run first (so that the real-time part only sends), then plays it.

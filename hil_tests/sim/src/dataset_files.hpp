@@ -1,0 +1,47 @@
+#pragma once
+// The file writers shared by `legato-sim record` (dataset_writer.cpp) and the live camera stream
+// of `legato-sim play` (camera_stream.cpp): both write legato's dataset layout (docs/dataset.md).
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "legato/sim/stereo_camera.hpp"
+
+namespace legato::sim::files {
+
+/// An fopen'ed file that closes itself and reports write errors (std::runtime_error naming
+/// `what` and the path).
+class File {
+ public:
+  File(const std::string& path, const char* mode, const char* what = "record_dataset");
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+  ~File();
+  std::FILE* get() { return f_; }
+  /// Closes the file; throws when a write or the close failed.
+  void close();
+
+ private:
+  std::string path_;
+  std::string what_;
+  std::FILE* f_;
+};
+
+/// An 8-bit binary PGM (P5).
+void write_pgm8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& px);
+/// A 16-bit binary PGM (P5, big-endian) of depth in mm (0 = none); `scratch` is reused.
+void write_pgm16_mm(const std::string& path, int w, int h, const std::vector<float>& depth,
+                    std::vector<std::uint8_t>& scratch);
+/// The `camera:` section of dataset.yaml (intrinsics, rate, latency, depth noise, mounting).
+void write_camera_yaml(std::FILE* f, const StereoCameraSpec& spec);
+/// Frame `index`'s row of camera/frames.csv (its images: grey/NNNNNN.pgm, depth/NNNNNN.pgm).
+void write_frame_row(std::FILE* f, long index, std::int64_t capture_ns, std::int64_t arrival_ns,
+                     double ambient, double blur_px);
+/// Frame `index`'s image file name, NNNNNN.pgm.
+std::string frame_file_name(long index);
+/// The header row of camera/frames.csv.
+inline constexpr const char* kFramesCsvHeader =
+    "index,capture_ns,arrival_ns,ambient,blur_px,grey,depth\n";
+
+}  // namespace legato::sim::files
