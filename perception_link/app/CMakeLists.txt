@@ -18,4 +18,9 @@ if(LEGATO_BUILD_TESTS)
   add_test(NAME perception_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_cli.sh
            $<TARGET_FILE:legato-perception> $<TARGET_FILE:legato-sim>)
   set_tests_properties(perception_cli_test PROPERTIES LABELS sim TIMEOUT 300)
+  # The simulator's live camera stream (legato-sim play --camera-stream over cannelloni/UDP).
+  add_test(NAME perception_live_stream_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_live_stream.sh
+           $<TARGET_FILE:legato-perception> $<TARGET_FILE:legato-sim> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(perception_live_stream_test PROPERTIES LABELS sim TIMEOUT 300)
 endif()

@@ -150,12 +150,13 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
   for (const auto& r : runs) {
     if (r.vo.frames == 0) continue;
     std::fprintf(out,
-                 "VO %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached, "
-                 "%ld refused by the estimator, %ld still in flight at the end; %.0f inliers per "
-                 "frame, %.1f ms per frame; "
+                 "VO %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached "
+                 "(%llu of them gated by the Mahalanobis test), %ld refused by the estimator, %ld "
+                 "still in flight at the end; %.0f inliers per frame, %.1f ms per frame; "
                  "corrections moved the published position by %.2f cm on average\n",
                  r.imu.c_str(), r.vo.frames, r.vo.tracked, r.vo.failed, r.vo.windows, r.vo.attached,
-                 r.vo.refused, r.vo.pending, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
+                 static_cast<unsigned long long>(r.counters.corrections_gated), r.vo.refused,
+                 r.vo.pending, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
                  100.0 * r.correction_magnitude_m);
   }
 }

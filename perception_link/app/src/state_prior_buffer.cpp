@@ -17,6 +17,7 @@ void StatePriorBuffer::push(const wire::StateStream& s) {
   const std::lock_guard<std::mutex> lock(mutex_);
   ++received_;
   if (s.status != 1U) return;  // the estimator is not running yet: no pose to give
+  if (running_since_ns_ == 0) running_since_ns_ = s.time_ns;
   if (size_ > 0) {
     const wire::StateStream& last = ring_[(head_ + kCapacity - 1) % kCapacity];
     if (s.time_ns <= last.time_ns) return;
@@ -57,6 +58,11 @@ bool StatePriorBuffer::pose_at(std::int64_t t_ns, vo::BasePosePrior& out) const 
 std::int64_t StatePriorBuffer::latest_ns() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return size_ == 0 ? 0 : ring_[(head_ + kCapacity - 1) % kCapacity].time_ns;
+}
+
+std::int64_t StatePriorBuffer::running_since_ns() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return running_since_ns_;
 }
 
 std::uint64_t StatePriorBuffer::received() const {

@@ -35,7 +35,9 @@ TEST(StatePriorBuffer, RefusesGapsInitialisingStatesAndReordering) {
   b.push(init);
   vo::BasePosePrior p;
   EXPECT_FALSE(b.pose_at(900'000'000, p));
+  EXPECT_EQ(b.running_since_ns(), 0);  // a VO window now would begin before legato ran
   b.push(state(1'000'000'000, 0.0, 0.0));
+  EXPECT_EQ(b.running_since_ns(), 1'000'000'000);
   b.push(state(1'100'000'000, 0.1, 0.0));  // 100 ms later: a gap
   EXPECT_FALSE(b.pose_at(1'050'000'000, p));
   b.push(state(1'090'000'000, 9.0, 0.0));  // older than the newest: ignored
@@ -43,6 +45,7 @@ TEST(StatePriorBuffer, RefusesGapsInitialisingStatesAndReordering) {
   ASSERT_TRUE(b.pose_at(1'110'000'000, p));
   EXPECT_NEAR(p.p_w_b.x(), 0.11, 1e-12);
   EXPECT_EQ(b.latest_ns(), 1'120'000'000);
+  EXPECT_EQ(b.running_since_ns(), 1'000'000'000);  // the first running state's, kept
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 // legato-perception: the perception computer's program (paper §V). It reads grey + depth images,
 // runs the visual odometry, and sends each N-frame window (eq. 6) to legato over the
-// authenticated link, taking legato's state stream as the VO's motion prior.
+// authenticated link, taking legato's state stream as the VO's motion prior. The source is a
+// recorded sequence (replayed on this computer's clock) or the simulator's live camera stream
+// (`legato-sim play --camera-stream DIR`: its times are on CLOCK_MONOTONIC already).
 //
 //   legato-perception --source DIR [--layout legato|euroc|kitti|tum] [--config FILE]
 //                     [--out windows.csv] [--log frames.csv] [--pace realtime|fast] [--no-link]
+//                     [--stream-timeout S]
 //
 // A frame that cannot be used (missing or corrupt file, wrong size, empty depth) is refused with
 // a message and counted; the program keeps going. Exit codes: 0 done, 1 usage, 2 config or
@@ -13,6 +16,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <opencv2/core.hpp>
@@ -44,13 +48,15 @@ struct Args {
   bool realtime = false;
   bool pace_given = false;
   bool no_link = false;
+  double stream_timeout_s = 20.0;  // a live stream with no new frame for this long has stopped
 };
 
 void usage() {
-  std::fprintf(stderr,
-               "usage: legato-perception --source DIR [--layout legato|euroc|kitti|tum]\n"
-               "                         [--config FILE] [--out windows.csv] [--log frames.csv]\n"
-               "                         [--pace realtime|fast] [--no-link]\n");
+  std::fprintf(
+      stderr,
+      "usage: legato-perception --source DIR [--layout legato|euroc|kitti|tum]\n"
+      "                         [--config FILE] [--out windows.csv] [--log frames.csv]\n"
+      "                         [--pace realtime|fast] [--no-link] [--stream-timeout S]\n");
 }
 
 bool parse(int argc, char** argv, Args& a) {
@@ -76,6 +82,12 @@ bool parse(int argc, char** argv, Args& a) {
       if (!value(pace) || (pace != "realtime" && pace != "fast")) return false;
       a.realtime = pace == "realtime";
       a.pace_given = true;
+    } else if (k == "--stream-timeout") {
+      std::string v;
+      if (!value(v)) return false;
+      char* end = nullptr;
+      a.stream_timeout_s = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(a.stream_timeout_s > 0.0)) return false;
     } else if (k == "--no-link") {
       a.no_link = true;
     } else {
@@ -153,9 +165,17 @@ int main(int argc, char** argv) {
   if (cfg.max_depth_from_source) params.max_feature_depth_m = info.max_depth_m;
   vo::CameraMounting mounting = info.mounting;
   if (cfg.has_mounting) mounting = {cfg.R_base_cam, cfg.t_base_cam};
-  std::printf("legato-perception: %s sequence %s, %zu frames, %dx%d, fx %.1f\n",
-              info.layout.c_str(), args.source.c_str(), info.frames, info.camera.width,
-              info.camera.height, info.camera.fx);
+  source->set_stop_flag(&g_stop);
+  source->set_idle_timeout(args.stream_timeout_s);
+  if (info.live) {
+    std::printf("legato-perception: live %s stream %s, %dx%d, fx %.1f\n", info.layout.c_str(),
+                args.source.c_str(), info.camera.width, info.camera.height, info.camera.fx);
+  } else {
+    std::printf("legato-perception: %s sequence %s, %zu frames, %dx%d, fx %.1f\n",
+                info.layout.c_str(), args.source.c_str(), info.frames, info.camera.width,
+                info.camera.height, info.camera.fx);
+  }
+  std::fflush(stdout);
 
   perception::StatePriorBuffer states;
   PerceptionHandlers handlers(states);
@@ -206,21 +226,26 @@ int main(int argc, char** argv) {
   vo::VisualOdometry odometry(info.camera, mounting, params);
   std::uint32_t next_id = perception::first_correction_id();
   std::uint64_t read = 0, skipped = 0, refused = 0, windows = 0, sent = 0, send_full = 0,
-                with_prior = 0;
+                with_prior = 0, withheld = 0;
   std::vector<double> ms;
-  // Recorded times are moved onto this computer's monotonic clock: the first frame is "now".
+  // Recorded times are moved onto this computer's monotonic clock: the first frame is "now"
+  // (a live stream's are on it already).
   std::int64_t offset_ns = 0;
   bool have_offset = false;
   vo::FrameOutcome last_failure = vo::FrameOutcome::kTracked;
   vo::SourceFrame frame;
   while (!g_stop.load()) {
     vo::ReadResult res = vo::ReadResult::kSkipped;
+    error.clear();
     try {
       res = source->next(frame, error);
     } catch (const cv::Exception& e) {  // a decoder or SGBM failure on a damaged frame
       error = std::string("OpenCV: ") + e.what();
     }
-    if (res == vo::ReadResult::kEnd) break;
+    if (res == vo::ReadResult::kEnd) {
+      if (!error.empty()) std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
+      break;
+    }
     if (res == vo::ReadResult::kSkipped) {
       ++skipped;
       std::fprintf(stderr, "legato-perception: frame skipped: %s\n", error.c_str());
@@ -228,10 +253,11 @@ int main(int argc, char** argv) {
     }
     ++read;
     if (!have_offset) {
-      offset_ns = args.realtime || endpoint ? monotonic_ns() - frame.capture_ns : 0;
+      // A live stream is on this clock already, and arrives in real time by itself.
+      offset_ns = !info.live && (args.realtime || endpoint) ? monotonic_ns() - frame.capture_ns : 0;
       have_offset = true;
     }
-    if (args.realtime) {
+    if (args.realtime && !info.live) {
       const std::int64_t due = frame.capture_ns + offset_ns;
       const std::int64_t now = monotonic_ns();
       if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
@@ -287,7 +313,15 @@ int main(int argc, char** argv) {
     if (!m) continue;
     ++windows;
     const std::uint32_t id = next_id++;
-    if (endpoint) {
+    const std::int64_t running_since = endpoint ? states.running_since_ns() : 0;
+    if (endpoint && (running_since == 0 || m->t_start_ns + offset_ns < running_since)) {
+      // legato's history does not reach back to the window's start: it would refuse it.
+      ++withheld;
+      std::fprintf(stderr,
+                   "legato-perception: window %u not sent: it begins before legato's estimator "
+                   "was running\n",
+                   id);
+    } else if (endpoint) {
       if (endpoint->send_correction(perception::to_vo_motion(*m, id, offset_ns)))
         ++sent;
       else
@@ -318,6 +352,10 @@ int main(int argc, char** argv) {
   std::printf("frames read %llu, skipped %llu (unreadable), refused %llu (bad input)\n",
               static_cast<unsigned long long>(read), static_cast<unsigned long long>(skipped),
               static_cast<unsigned long long>(refused));
+  if (info.live) {
+    std::printf("frames dropped %llu (a newer frame was waiting: the VO fell behind the stream)\n",
+                static_cast<unsigned long long>(source->dropped()));
+  }
   std::printf(
       "vo: windows %llu, key frames %llu, resets %llu\n", static_cast<unsigned long long>(windows),
       static_cast<unsigned long long>(c.keyframes), static_cast<unsigned long long>(c.resets));
@@ -334,9 +372,10 @@ int main(int argc, char** argv) {
   if (endpoint) {
     const link::LinkStatistics& s = endpoint->statistics();
     std::printf(
-        "link: windows sent %llu, queue full %llu, acknowledged %llu, expired %llu, "
-        "states received %llu, frames with a state prior %llu\n",
-        static_cast<unsigned long long>(sent), static_cast<unsigned long long>(send_full),
+        "link: windows sent %llu, withheld %llu (before legato ran), queue full %llu, "
+        "acknowledged %llu, expired %llu, states received %llu, frames with a state prior %llu\n",
+        static_cast<unsigned long long>(sent), static_cast<unsigned long long>(withheld),
+        static_cast<unsigned long long>(send_full),
         static_cast<unsigned long long>(s.corrections_acked.load()),
         static_cast<unsigned long long>(s.corrections_expired.load()),
         static_cast<unsigned long long>(states.received()),

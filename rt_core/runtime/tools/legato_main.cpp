@@ -90,16 +90,17 @@ void print_summary(const RtLoop& loop, const Estimator& est, const drivers::Devi
                "legato: %" PRIu64 " ticks, %" PRIu64 " watchdog expiries in %" PRIu64
                " IMU outages, %" PRIu64 " corrections popped\n",
                s.ticks, s.watchdog_expiries, s.imu_outages, s.corrections_popped);
-  std::fprintf(out,
-               "estimator: lo_updates %" PRIu64 " lo_gated %" PRIu64 " legs_stale %" PRIu64
-               " imu_late %" PRIu64 " imu_refused %" PRIu64 " corrections applied %" PRIu64
-               " refused(old/future/invalid/dup/full) %" PRIu64 "/%" PRIu64 "/%" PRIu64 "/%" PRIu64
-               "/%" PRIu64 "\n",
-               c.lo_updates, c.lo_gated, c.legs_stale, c.imu_late,
-               c.imu_refused_non_finite + c.imu_refused_out_of_range + c.imu_refused_not_monotonic,
-               c.corrections_applied, c.corrections_refused_too_old,
-               c.corrections_refused_in_future, c.corrections_refused_invalid,
-               c.corrections_refused_duplicate, c.corrections_refused_pool_full);
+  std::fprintf(
+      out,
+      "estimator: lo_updates %" PRIu64 " lo_gated %" PRIu64 " legs_stale %" PRIu64
+      " imu_late %" PRIu64 " imu_refused %" PRIu64 " corrections applied %" PRIu64 " gated %" PRIu64
+      " attached %" PRIu64 " refused(old/future/invalid/dup/full) %" PRIu64 "/%" PRIu64 "/%" PRIu64
+      "/%" PRIu64 "/%" PRIu64 "\n",
+      c.lo_updates, c.lo_gated, c.legs_stale, c.imu_late,
+      c.imu_refused_non_finite + c.imu_refused_out_of_range + c.imu_refused_not_monotonic,
+      c.corrections_applied, c.corrections_gated, c.corrections_attached,
+      c.corrections_refused_too_old, c.corrections_refused_in_future, c.corrections_refused_invalid,
+      c.corrections_refused_duplicate, c.corrections_refused_pool_full);
   const drivers::DeviceStatistics& d = dev.statistics();
   std::fprintf(out,
                "devices: imu_samples %" PRIu64 " imu_lost %" PRIu64 " imu_frames_refused %" PRIu64

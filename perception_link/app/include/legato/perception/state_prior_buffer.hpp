@@ -20,6 +20,9 @@ class StatePriorBuffer {
   /// false when the stream does not cover t_ns (not started, stopped, or a gap).
   bool pose_at(std::int64_t t_ns, vo::BasePosePrior& out) const;
   [[nodiscard]] std::int64_t latest_ns() const;
+  /// The time of the first state received from a running estimator (0: none yet). A VO window
+  /// that begins before it would be refused by legato (its history does not reach back there).
+  [[nodiscard]] std::int64_t running_since_ns() const;
   [[nodiscard]] std::uint64_t received() const;
 
   static constexpr std::int64_t kMaxGapNs = 50'000'000;  // 10 states at 200 Hz
@@ -31,6 +34,7 @@ class StatePriorBuffer {
   std::size_t head_ = 0;  // next write
   std::size_t size_ = 0;
   std::uint64_t received_ = 0;
+  std::int64_t running_since_ns_ = 0;
 };
 
 }  // namespace legato::perception
