@@ -52,9 +52,11 @@ test-fuzz: setup
 # The whole checkout is shared (not only the build): the guest mounts tmpfs on /tmp and /root,
 # which would hide the test scripts of a checkout that lives there.
 # The PREEMPT_RT run leaves out the two protocol tests whose outcome the kernel cannot change
-# (CANopen decoding, can-utils interop; they run on the generic kernel), for CI's time budget.
+# (CANopen decoding, can-utils interop) and the VO one (legato-perception over the link: its
+# outcome rests on the estimator and the link, tested on both kernels by hil_rig_estimate and
+# the net tests); they run on the generic kernel. For CI's time budget.
 HIL_KERNELS ?= generic rt
-HIL_RT_EXCLUDE ?= hil_rig_canopen|hil_rig_can_utils
+HIL_RT_EXCLUDE ?= hil_rig_canopen|hil_rig_can_utils|hil_rig_vo
 test-hil: build-release
 	for k in $(HIL_KERNELS); do \
 	  if [ $$k = rt ]; then ex='$(HIL_RT_EXCLUDE)'; else ex='^$$'; fi; \

@@ -6,6 +6,12 @@ foreach(t estimate canopen faults can_utils link)
   add_test(NAME hil_rig_${t} COMMAND bash ${RIG}/test_${t}.sh ${CMAKE_BINARY_DIR}/bin ${RIG_WORK}/${t})
   set_tests_properties(hil_rig_${t} PROPERTIES LABELS hil TIMEOUT 300 RUN_SERIAL ON)
 endforeach()
+# VO from legato-perception (in a network namespace of its own) to legato on the buses; the
+# player renders the camera ahead (about a minute in the emulated VM).
+if(LEGATO_BUILD_PERCEPTION)
+  add_test(NAME hil_rig_vo COMMAND bash ${RIG}/test_vo.sh ${CMAKE_BINARY_DIR}/bin ${RIG_WORK}/vo)
+  set_tests_properties(hil_rig_vo PROPERTIES LABELS hil TIMEOUT 600 RUN_SERIAL ON)
+endif()
 # legato with its link on, against a perception stand-in: in the one-CPU emulated VM the link's
 # threads and the stand-in starve behind the 500 Hz rig (SCHED_FIFO) and corrections expire
 # unacknowledged now and then (it passed 3 of 6 clean runs). Label manual: not in make test; run

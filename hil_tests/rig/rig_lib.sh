@@ -70,10 +70,11 @@ start_legato() {
   PIDS+=("$LEGATO_PID")
 }
 
-# start_reader CONFIG CSV: the example controller reading the shared memory at 500 Hz.
+# start_reader CONFIG CSV: the example controller reading the shared memory at READER_RATE
+# (500 Hz by default), under READER_CHRT (e.g. "chrt -f 65"; none by default).
 start_reader() {
-  "$BIN/legato-state-reader" --shm "$(shm_of "$1")" --rate 500 --csv "$2" --wait 20 \
-    >"$2.out" 2>&1 &
+  ${READER_CHRT:-} "$BIN/legato-state-reader" --shm "$(shm_of "$1")" --rate "${READER_RATE:-500}" \
+    --csv "$2" --wait 20 >"$2.out" 2>&1 &
   READER_PID=$!
   PIDS+=("$READER_PID")
 }
