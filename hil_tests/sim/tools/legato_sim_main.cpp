@@ -285,7 +285,8 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
       r.send_failures, r.late_ticks, r.max_lateness_ms);
   if (!po.camera_stream_dir.empty())
     std::printf(
-        "legato-sim play: camera stream %s: %ld frames published (rendered ahead in %.1f s)\n",
+        "legato-sim play: camera stream %s: %ld frames published (simulated and rendered ahead in "
+        "%.1f s)\n",
         po.camera_stream_dir.c_str(), r.camera_frames, r.render_s);
   return 0;
 }

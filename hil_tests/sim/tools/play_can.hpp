@@ -49,7 +49,7 @@ struct PlayResult {
   double max_lateness_ms = 0.0;
   double distance_m = 0.0;
   long camera_frames = 0;  // published to the camera stream
-  double render_s = 0.0;   // wall-clock seconds spent rendering them (before playing)
+  double render_s = 0.0;   // wall-clock seconds simulating the run and rendering them, ahead
 };
 
 /// Simulates the whole run first (so that the real-time part only sends), then plays it.
