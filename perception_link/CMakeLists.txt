@@ -4,10 +4,12 @@
 #   link/  UDP endpoints: authentication (libsodium), validation, replay window, clock offset,
 #          the rings to and from the RT thread
 #   vo/    visual odometry (OpenCV)                       } LEGATO_BUILD_PERCEPTION
+#   aicp/  LIDAR registration, Auto-tuned ICP (PCL)       }
 #   app/   legato-perception, the perception computer's program }
 add_subdirectory(wire)
 add_subdirectory(link)
 if(LEGATO_BUILD_PERCEPTION)
   add_subdirectory(vo)
+  add_subdirectory(aicp)
   add_subdirectory(app)
 endif()

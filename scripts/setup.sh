@@ -17,7 +17,7 @@ HOST_PKGS=(
   clang clang-format clang-tidy
   libeigen3-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libsodium-dev libclang-rt-14-dev libopencv-dev
+  libsodium-dev libclang-rt-14-dev libopencv-dev libpcl-dev
   python3 python3-matplotlib python3-numpy
 )
 # Cross build for the aarch64 preset; its unit tests run under qemu-user. libyaml-cpp-dev cannot

@@ -1,0 +1,40 @@
+#pragma once
+// AICP's tuning (docs/aicp.md): the pre-filters, the ICP, the overlap-tuned outlier filter, the
+// success tests of paper eq. 7-9 and the forced reference update.
+namespace legato::aicp {
+
+struct AicpParams {
+  // Pre-filters.
+  double min_range_m = 0.5;  // range window of each beam
+  double max_range_m = 15.0;
+  double voxel_leaf_m = 0.08;  // voxel grid
+  int normal_neighbours = 12;  // points in each normal's plane fit
+  int min_points = 300;        // a cloud with fewer after filtering is refused
+  // ICP (point-to-plane).
+  double max_correspondence_m = 0.5;  // matches farther apart are never used
+  int max_iterations = 60;
+  double converged_translation_m = 1e-4;  // an update smaller than both ends the iterations
+  double converged_rotation_rad = 1e-5;
+  // The outlier filter: the matches kept are the closest fraction clamp(Omega, min, max).
+  double trim_min = 0.25;
+  double trim_max = 0.70;
+  // Success (eq. 7-9): mean and median residual of the kept matches, and the quantile of all
+  // matches at the outlier filter's ratio clamp(Omega, trim_min, trim_max), below alpha.
+  double alpha_m = 0.01;
+  // Alignability: the weakest direction of the matched normals must carry at least this share
+  // of the constraint (translation; rotation scaled by the cloud's radius). A corridor has ~0
+  // along its axis.
+  double min_constraint = 0.02;
+  // Overlap (Omega): reading points inside the reference's field of view and range that fall in
+  // a cell of this size occupied by the reference.
+  double overlap_cell_m = 0.4;
+  // Below this overlap the reference is replaced by the latest successfully aligned cloud.
+  double reference_update_overlap = 0.11;
+  // Covariance of an alignment: the ICP's (residual variance times the inverse information),
+  // times this, and no smaller than the floors.
+  double covariance_inflation = 10.0;
+  double min_sigma_position_m = 0.01;
+  double min_sigma_rotation_rad = 0.002;
+};
+
+}  // namespace legato::aicp

@@ -1,0 +1,74 @@
+#pragma once
+// Auto-tuned ICP (paper §V-C, [16]): each reading is aligned to a common reference cloud, from
+// the estimator's pose, with the outlier filter tuned by the overlap; the alignment is accepted
+// by the success tests of eq. 7-9 and an alignability check; when the overlap falls below 11 %
+// the reference is replaced by the latest successfully aligned cloud.
+#include <cstdint>
+#include <memory>
+
+#include "legato/aicp/aicp_params.hpp"
+#include "legato/aicp/lidar_geometry.hpp"
+#include "legato/aicp/point_cloud.hpp"
+#include "legato/aicp/point_to_plane_icp.hpp"
+
+namespace legato::aicp {
+
+enum class AicpOutcome : std::uint8_t {
+  kAligned = 0,      // success: the corrected pose is a measurement for the estimator
+  kReferenceSet,     // the first cloud (or one after a reset) became the reference
+  kTooFewPoints,     // the cloud is empty or tiny after filtering
+  kResidualTooHigh,  // eq. 7, 8 or 9 failed: probably a wrong alignment
+  kDegenerate,       // the matched normals leave a direction unconstrained (a corridor)
+  kNoMatches,        // too few reading points near the reference (a wrong initial guess)
+  kReferenceReset,   // overlap below the threshold and no aligned cloud to take: this cloud
+                     // becomes the reference, unaligned
+  kInvalidInput,     // the reading's pose is not finite
+};
+const char* outcome_name(AicpOutcome o);
+
+struct AicpResult {
+  AicpOutcome outcome = AicpOutcome::kTooFewPoints;
+  std::int64_t capture_ns = 0;
+  double overlap = 0.0;          // Omega of the reading against the reference it was aligned to
+  double residual_mean_m = 0.0;  // eq. 7, kept matches
+  double residual_q50_m = 0.0;   // eq. 8, kept matches
+  double residual_q_overlap_m = 0.0;  // eq. 9: all matches, at clamp(Omega, 0.25, 0.70)
+  double keep_ratio = 0.0;
+  int iterations = 0;
+  int points = 0;  // in the filtered reading
+  int kept = 0;
+  double constraint_translation = 0.0;  // the weakest direction's share (alignability)
+  double constraint_rotation = 0.0;
+  bool reference_updated = false;  // the reference was replaced before this alignment
+  std::uint32_t reference_id = 0;
+  /// kAligned: the base pose at capture_ns in the world, its covariance ([position, rotation
+  /// vector as a base-frame perturbation]), and the correction applied to the estimator's pose.
+  Mat3 R_w_b = Mat3::Identity();
+  Vec3 p_w_b = Vec3::Zero();
+  Matrix6 covariance = Matrix6::Identity();
+  Mat3 R_correction = Mat3::Identity();
+  Vec3 t_correction = Vec3::Zero();
+};
+
+class AicpRegistrar {
+ public:
+  AicpRegistrar(const LidarGeometry& geometry, const AicpParams& params);
+  ~AicpRegistrar();
+  AicpRegistrar(const AicpRegistrar&) = delete;
+  AicpRegistrar& operator=(const AicpRegistrar&) = delete;
+
+  AicpResult process(const Reading& reading);
+  [[nodiscard]] bool has_reference() const;
+
+ private:
+  struct Cloud;  // a filtered cloud with normals, its sensor's base pose, occupancy and tree
+  std::unique_ptr<Cloud> prepare(const Reading& r, std::int64_t id) const;
+
+  LidarGeometry geometry_;
+  AicpParams params_;
+  std::unique_ptr<Cloud> reference_;
+  std::unique_ptr<Cloud> last_aligned_;  // the latest successfully aligned cloud (aligned)
+  std::uint32_t next_id_ = 1;
+};
+
+}  // namespace legato::aicp

@@ -1,0 +1,46 @@
+#pragma once
+// Point-to-plane ICP with a trimmed outlier filter (paper §V-C): each iteration matches every
+// reading point to its nearest reference point, keeps the closest `keep_ratio` of the matches
+// (AICP tunes it by the overlap: clamp(Omega, 0.25, 0.70)), and solves the linearised
+// point-to-plane least squares for a rigid update of the reading in the world frame.
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <vector>
+
+#include "legato/aicp/aicp_params.hpp"
+#include "legato/aicp/point_cloud.hpp"
+
+namespace legato::aicp {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+/// A reference cloud ready for matching.
+struct MatchTarget {
+  PointsWithNormals::Ptr cloud;
+  pcl::KdTreeFLANN<pcl::PointNormal> tree;
+  explicit MatchTarget(PointsWithNormals::Ptr c);
+};
+
+struct IcpResult {
+  Mat3 R = Mat3::Identity();  // world <- world: applied to the reading
+  Vec3 t = Vec3::Zero();
+  int iterations = 0;
+  bool converged = false;
+  int matches = 0;  // reading points with a reference point within max_correspondence
+  int kept = 0;     // of which kept by the trimmed filter
+  /// |point-to-plane residual| of the kept matches, and of all matches, at the solution, sorted.
+  std::vector<double> kept_residuals, all_residuals;
+  /// Information of the solution, J^T J over the kept matches, for a perturbation of the aligned
+  /// reading about the kept points' centroid: p' = Exp(w) (p - c) + c + d, in [w, d] order. Its
+  /// inverse times the residual variance is the ICP's covariance.
+  Matrix6 information = Matrix6::Zero();
+  Vec3 centroid = Vec3::Zero();
+};
+
+IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget& reference,
+                             double keep_ratio, const AicpParams& params);
+
+/// The q-quantile (q in [0, 1]) of sorted values; 0 for none.
+double quantile(const std::vector<double>& sorted, double q);
+
+}  // namespace legato::aicp

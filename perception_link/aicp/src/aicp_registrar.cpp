@@ -1,0 +1,190 @@
+#include "legato/aicp/aicp_registrar.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "legato/aicp/cloud_filters.hpp"
+#include "legato/aicp/overlap.hpp"
+
+namespace legato::aicp {
+
+const char* outcome_name(AicpOutcome o) {
+  switch (o) {
+    case AicpOutcome::kAligned:
+      return "aligned";
+    case AicpOutcome::kReferenceSet:
+      return "reference_set";
+    case AicpOutcome::kTooFewPoints:
+      return "too_few_points";
+    case AicpOutcome::kResidualTooHigh:
+      return "residual_too_high";
+    case AicpOutcome::kDegenerate:
+      return "degenerate";
+    case AicpOutcome::kNoMatches:
+      return "no_matches";
+    case AicpOutcome::kReferenceReset:
+      return "reference_reset";
+    case AicpOutcome::kInvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+struct AicpRegistrar::Cloud {
+  std::uint32_t id = 0;
+  Mat3 R_w_b = Mat3::Identity();  // the base pose of its sensor (for the field of view)
+  Vec3 p_w_b = Vec3::Zero();
+  MatchTarget target;
+  OccupancyGrid grid;
+  Cloud(std::uint32_t i, const Mat3& R, const Vec3& p, PointsWithNormals::Ptr points, double cell)
+      : id(i), R_w_b(R), p_w_b(p), target(points), grid(*points, cell) {}
+};
+
+AicpRegistrar::AicpRegistrar(const LidarGeometry& geometry, const AicpParams& params)
+    : geometry_(geometry), params_(params) {}
+
+AicpRegistrar::~AicpRegistrar() = default;
+
+bool AicpRegistrar::has_reference() const { return reference_ != nullptr; }
+
+std::unique_ptr<AicpRegistrar::Cloud> AicpRegistrar::prepare(const Reading& r,
+                                                             std::int64_t id) const {
+  const Points::Ptr voxels = voxel_filter(*r.points, params_.voxel_leaf_m);
+  const Vec3 viewpoint = r.p_w_b + r.R_w_b * geometry_.t_base_spindle;
+  PointsWithNormals::Ptr cloud = with_normals(*voxels, params_.normal_neighbours, viewpoint);
+  if (static_cast<int>(cloud->size()) < params_.min_points) return nullptr;
+  return std::make_unique<Cloud>(static_cast<std::uint32_t>(id), r.R_w_b, r.p_w_b, cloud,
+                                 params_.overlap_cell_m);
+}
+
+namespace {
+
+/// The share of the weakest eigen-direction in a symmetric 3 x 3 information block.
+double weakest_share(const Mat3& block) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(block);
+  const double trace = block.trace();
+  return trace > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / trace : 0.0;
+}
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  return m;
+}
+
+}  // namespace
+
+AicpResult AicpRegistrar::process(const Reading& reading) {
+  AicpResult res;
+  res.capture_ns = reading.end_ns;
+  if (!reading.R_w_b.allFinite() || !reading.p_w_b.allFinite() || !reading.points) {
+    res.outcome = AicpOutcome::kInvalidInput;
+    return res;
+  }
+  std::unique_ptr<Cloud> cloud = prepare(reading, next_id_);
+  if (!cloud) {
+    res.points = 0;
+    return res;
+  }
+  res.points = static_cast<int>(cloud->target.cloud->size());
+  if (!reference_) {
+    ++next_id_;
+    reference_ = std::move(cloud);
+    res.outcome = AicpOutcome::kReferenceSet;
+    res.reference_id = reference_->id;
+    return res;
+  }
+  const PointsWithNormals& points = *cloud->target.cloud;
+  auto omega = [&] {
+    return overlap(points, reference_->grid, reference_->R_w_b, reference_->p_w_b, geometry_,
+                   params_);
+  };
+  res.overlap = omega();
+  if (res.overlap < params_.reference_update_overlap) {
+    if (last_aligned_ && last_aligned_->id != reference_->id) {
+      // Forced reference update: the latest successfully aligned cloud (paper §V-C).
+      reference_ = std::move(last_aligned_);
+      res.reference_updated = true;
+      res.overlap = omega();
+    } else {
+      ++next_id_;
+      reference_ = std::move(cloud);
+      last_aligned_.reset();
+      res.outcome = AicpOutcome::kReferenceReset;
+      res.reference_id = reference_->id;
+      return res;
+    }
+  }
+  res.reference_id = reference_->id;
+  res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
+  const IcpResult icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_);
+  res.iterations = icp.iterations;
+  res.kept = icp.kept;
+  if (icp.kept < 6 || icp.matches < params_.min_points / 4) {
+    res.outcome = AicpOutcome::kNoMatches;
+    return res;
+  }
+  // Success tests, eq. 7-9.
+  double sum = 0.0;
+  for (double r : icp.kept_residuals) sum += r;
+  res.residual_mean_m = sum / static_cast<double>(icp.kept_residuals.size());
+  res.residual_q50_m = quantile(icp.kept_residuals, 0.5);
+  // Eq. 9's quantile at the overlap as the outlier filter uses it, clamp(Omega, 0.25, 0.70): at
+  // an overlap near 1 the plain Omega-quantile is the largest residual of all, which any real
+  // cloud (a moved chair, a person) fails.
+  res.residual_q_overlap_m = quantile(icp.all_residuals, res.keep_ratio);
+  res.R_correction = icp.R;
+  res.t_correction = icp.t;
+  // Alignability: the weakest direction of the matched normals' information.
+  const Matrix6 H = icp.information / static_cast<double>(icp.kept);
+  res.constraint_translation = weakest_share(H.bottomRightCorner<3, 3>());
+  res.constraint_rotation = weakest_share(H.topLeftCorner<3, 3>());
+  if (!(res.residual_mean_m < params_.alpha_m && res.residual_q50_m < params_.alpha_m &&
+        res.residual_q_overlap_m < params_.alpha_m)) {
+    res.outcome = AicpOutcome::kResidualTooHigh;
+    return res;
+  }
+  if (res.constraint_translation < params_.min_constraint ||
+      res.constraint_rotation < params_.min_constraint) {
+    res.outcome = AicpOutcome::kDegenerate;
+    return res;
+  }
+  // The corrected base pose and its covariance.
+  res.R_w_b = icp.R * reading.R_w_b;
+  res.p_w_b = icp.R * reading.p_w_b + icp.t;
+  double ss = 0.0;
+  for (double r : icp.kept_residuals) ss += r * r;
+  const double variance = ss / std::max(1.0, static_cast<double>(icp.kept - 6));
+  const Matrix6 cov_x = params_.covariance_inflation * variance * icp.information.inverse();
+  // [w, d] about the centroid c -> [base position (world), rotation vector (base frame)]:
+  // dp = w x (p - c) + d, dtheta = R^T w.
+  Matrix6 G = Matrix6::Zero();
+  G.topLeftCorner<3, 3>() = -skew(res.p_w_b - icp.centroid);
+  G.topRightCorner<3, 3>() = Mat3::Identity();
+  G.bottomLeftCorner<3, 3>() = res.R_w_b.transpose();
+  res.covariance = G * cov_x * G.transpose();
+  res.covariance = 0.5 * (res.covariance + res.covariance.transpose());
+  for (int i = 0; i < 3; ++i) {
+    res.covariance(i, i) += params_.min_sigma_position_m * params_.min_sigma_position_m;
+    res.covariance(i + 3, i + 3) += params_.min_sigma_rotation_rad * params_.min_sigma_rotation_rad;
+  }
+  res.outcome = AicpOutcome::kAligned;
+  // This cloud, aligned, is the candidate for the next forced reference update.
+  PointsWithNormals::Ptr aligned(new PointsWithNormals(points));
+  for (auto& p : aligned->points) {
+    const Vec3 q = icp.R * p.getVector3fMap().cast<double>() + icp.t;
+    const Vec3 n = icp.R * p.getNormalVector3fMap().cast<double>();
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
+    p.normal_x = static_cast<float>(n.x());
+    p.normal_y = static_cast<float>(n.y());
+    p.normal_z = static_cast<float>(n.z());
+  }
+  last_aligned_ =
+      std::make_unique<Cloud>(next_id_++, res.R_w_b, res.p_w_b, aligned, params_.overlap_cell_m);
+  return res;
+}
+
+}  // namespace legato::aicp

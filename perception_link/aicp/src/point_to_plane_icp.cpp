@@ -1,0 +1,148 @@
+#include "legato/aicp/point_to_plane_icp.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace legato::aicp {
+namespace {
+
+struct Match {
+  int reading = 0;
+  int reference = 0;
+  double distance2 = 0.0;  // point to point, for the trimmed filter
+};
+
+/// The Jacobian row [p x n, n] of a point-to-plane residual (component-wise: GCC 12 warns of
+/// array bounds on Eigen's vectorised cross product in a comma initialiser).
+Eigen::Matrix<double, 6, 1> jacobian(const Vec3& p, const Vec3& n) {
+  Eigen::Matrix<double, 6, 1> J;
+  J(0) = p.y() * n.z() - p.z() * n.y();
+  J(1) = p.z() * n.x() - p.x() * n.z();
+  J(2) = p.x() * n.y() - p.y() * n.x();
+  J(3) = n.x();
+  J(4) = n.y();
+  J(5) = n.z();
+  return J;
+}
+
+Mat3 exp_so3(const Vec3& w) {
+  const double a = w.norm();
+  if (a < 1e-12) return Mat3::Identity();
+  return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
+}
+
+}  // namespace
+
+MatchTarget::MatchTarget(PointsWithNormals::Ptr c) : cloud(std::move(c)) {
+  tree.setInputCloud(cloud);
+}
+
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(sorted.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t j = std::min(i + 1, sorted.size() - 1);
+  const double f = pos - static_cast<double>(i);
+  return (1.0 - f) * sorted[i] + f * sorted[j];
+}
+
+IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget& reference,
+                             double keep_ratio, const AicpParams& params) {
+  IcpResult res;
+  const PointsWithNormals& ref = *reference.cloud;
+  if (reading.empty() || ref.empty()) return res;
+  const double max_d2 = params.max_correspondence_m * params.max_correspondence_m;
+  std::vector<Match> matches;
+  matches.reserve(reading.size());
+  std::vector<int> index(1);
+  std::vector<float> dist2(1);
+  std::vector<Vec3> moved(reading.size());
+
+  // Matches of the reading moved by (R, t); the kept ones are the closest keep_ratio of them.
+  auto match = [&](const Mat3& R, const Vec3& t) {
+    matches.clear();
+    for (std::size_t i = 0; i < reading.size(); ++i) {
+      moved[i] = R * reading[i].getVector3fMap().cast<double>() + t;
+      pcl::PointNormal q;
+      q.x = static_cast<float>(moved[i].x());
+      q.y = static_cast<float>(moved[i].y());
+      q.z = static_cast<float>(moved[i].z());
+      if (reference.tree.nearestKSearch(q, 1, index, dist2) != 1) continue;
+      if (static_cast<double>(dist2[0]) > max_d2) continue;
+      matches.push_back({static_cast<int>(i), index[0], static_cast<double>(dist2[0])});
+    }
+    // Sorted by distance, ties by index: the same input gives the same kept set.
+    std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
+      return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.reading < b.reading);
+    });
+    const auto kept = static_cast<std::size_t>(std::lround(keep_ratio * reading.size()));
+    return std::min(kept, matches.size());
+  };
+  auto residual = [&](const Match& m, Vec3& n) {
+    const pcl::PointNormal& q = ref[static_cast<std::size_t>(m.reference)];
+    n = q.getNormalVector3fMap().cast<double>();
+    return n.dot(moved[static_cast<std::size_t>(m.reading)] - q.getVector3fMap().cast<double>());
+  };
+
+  Mat3 R = Mat3::Identity();
+  Vec3 t = Vec3::Zero();
+  for (res.iterations = 0; res.iterations < params.max_iterations;) {
+    const std::size_t kept = match(R, t);
+    if (kept < 6) break;
+    // r(w, d) = r + (p x n) . w + n . d for a left update (Exp(w), d) in the world frame.
+    Matrix6 H = Matrix6::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    for (std::size_t k = 0; k < kept; ++k) {
+      Vec3 n;
+      const double r = residual(matches[k], n);
+      const Eigen::Matrix<double, 6, 1> J =
+          jacobian(moved[static_cast<std::size_t>(matches[k].reading)], n);
+      H.noalias() += J * J.transpose();
+      g.noalias() += J * r;
+    }
+    ++res.iterations;
+    const Eigen::LDLT<Matrix6> ldlt(H);
+    if (ldlt.info() != Eigen::Success) break;
+    const Eigen::Matrix<double, 6, 1> x = -ldlt.solve(g);
+    if (!x.allFinite()) break;
+    const Mat3 dR = exp_so3(x.head<3>());
+    R = dR * R;
+    t = dR * t + x.tail<3>();
+    if (x.tail<3>().norm() < params.converged_translation_m &&
+        x.head<3>().norm() < params.converged_rotation_rad) {
+      res.converged = true;
+      break;
+    }
+  }
+  // The solution's matches, residuals and information.
+  const std::size_t kept = match(R, t);
+  res.R = R;
+  res.t = t;
+  res.matches = static_cast<int>(matches.size());
+  res.kept = static_cast<int>(kept);
+  res.all_residuals.reserve(matches.size());
+  res.kept_residuals.reserve(kept);
+  Vec3 centroid = Vec3::Zero();
+  for (std::size_t k = 0; k < kept; ++k)
+    centroid += moved[static_cast<std::size_t>(matches[k].reading)];
+  if (kept > 0) res.centroid = centroid / static_cast<double>(kept);
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    Vec3 n;
+    const double r = std::abs(residual(matches[k], n));
+    res.all_residuals.push_back(r);
+    if (k < kept) {
+      res.kept_residuals.push_back(r);
+      const Vec3 p = moved[static_cast<std::size_t>(matches[k].reading)] - res.centroid;
+      const Eigen::Matrix<double, 6, 1> J = jacobian(p, n);
+      res.information.noalias() += J * J.transpose();
+    }
+  }
+  std::sort(res.all_residuals.begin(), res.all_residuals.end());
+  std::sort(res.kept_residuals.begin(), res.kept_residuals.end());
+  return res;
+}
+
+}  // namespace legato::aicp
