@@ -280,15 +280,23 @@ TEST(CannelloniBus, TenThousandFramesRoundTripInOrderWithTimestamps) {
   std::uint64_t fd = 0;
   std::uint64_t errors = 0;
   TimeNs last = 0;
+  // Stamps go forward, except where the bus refines its REALTIME - MONOTONIC offset: a first
+  // estimate measured across a preemption (a loaded host: seen once in CI, 0.44 ms) is replaced
+  // by a tighter one, which moves later stamps back by up to the first one's read gap.
+  int refinements = 0;
   for (std::uint32_t i = 0; i < kN; ++i) {
     expect_same(got[i], sent[i], i);
     if (sent[i].fd) ++fd;
     if (sent[i].error) ++errors;
     ASSERT_GE(got[i].rx_time_ns, t0) << i;
     ASSERT_LE(got[i].rx_time_ns, t1) << i;
-    ASSERT_GE(got[i].rx_time_ns, last) << i;
+    if (got[i].rx_time_ns < last) {
+      ++refinements;
+      ASSERT_LT(last - got[i].rx_time_ns, 2'000'000) << i;
+    }
     last = got[i].rx_time_ns;
   }
+  EXPECT_LE(refinements, 3);
   EXPECT_GT(errors, 0u);
   const BusStatistics& s = b.statistics();
   EXPECT_EQ(s.rx_frames, kN - errors);
