@@ -54,7 +54,11 @@ ticks=$(sed -n 's/^legato: \([0-9]*\) ticks.*/\1/p' "$WORK/replayed/legato.out")
 "$BIN/legato" replay "$WORK/replayed" >/dev/null || fail "canplayer run does not replay"
 # Both runs saw the same samples; what differs is timing: the device clock's mapping onto the
 # receive clock (microseconds) and which legs' joint data were fresh at each IMU sample (the
-# sample assembly ages them by receive time). The end positions agree to a centimetre.
+# sample assembly ages them by receive time). On a quiet machine the end positions agree to a
+# few millimetres; a stall of the player or of canplayer re-pairs some legs' joint data with
+# other IMU samples, and one CI run whose player was up to 49 ms late (604 late ticks) ended
+# 2.2 cm apart. The bound, 4 cm over the 2.4 m played, is below the IMU-LO drift over that
+# distance (about 7 cm at exp1's 2.8 cm/m); lost samples are caught by the tick counts above.
 # The last StateRecord of states.bin (224 bytes); its position starts at byte 32.
 end_of() { tail -c 224 "$1/states.bin" | od -A n -t f8 -j 32 -N 24 -w24; }
 read -r ax ay az < <(end_of "$WORK/live")
@@ -62,7 +66,7 @@ read -r bx by bz < <(end_of "$WORK/replayed")
 d=$(awk -v ax="$ax" -v ay="$ay" -v az="$az" -v bx="$bx" -v by="$by" -v bz="$bz" \
   'BEGIN { print sqrt((ax-bx)^2 + (ay-by)^2 + (az-bz)^2) }')
 note "end positions: live ($ax $ay $az), canplayer ($bx $by $bz): $d m apart"
-less "$d" 0.01 || fail "the canplayer-driven run ends $d m from the live one"
+less "$d" 0.04 || fail "the canplayer-driven run ends $d m from the live one"
 
 # 3. Start-up errors.
 make_config "$REPO/config/hyq.yaml" "$WORK/missing.yaml" -e 's/interface: vcan3/interface: vcan9/'
