@@ -14,6 +14,9 @@ target_compile_definitions(legato_aicp PUBLIC PCL_NO_PRECOMPILE)
 
 if(LEGATO_BUILD_TESTS)
   legato_add_test(NAME aicp_icp_test SOURCES tests/test_icp.cpp LIBS legato_aicp LABELS unit)
+  # The simulator's LIDAR in the paper's arenas: overlap down to 11 %, a corridor, wrong guesses.
+  legato_add_test(NAME aicp_sim_arena_test SOURCES tests/test_aicp_sim_arena.cpp
+                  LIBS legato_aicp legato_sim LABELS sim)
   # Real scans from ../shared/data/libpointmatcher_clouds (skips when absent).
   legato_add_test(NAME aicp_realdata_test SOURCES tests/test_aicp_realdata.cpp LIBS legato_aicp
                   LABELS realdata)

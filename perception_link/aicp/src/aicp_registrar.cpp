@@ -31,14 +31,22 @@ const char* outcome_name(AicpOutcome o) {
   return "unknown";
 }
 
-struct AicpRegistrar::Cloud {
+struct AicpRegistrar::Reference {
   std::uint32_t id = 0;
   Mat3 R_w_b = Mat3::Identity();  // the base pose of its sensor (for the field of view)
   Vec3 p_w_b = Vec3::Zero();
   MatchTarget target;
   OccupancyGrid grid;
-  Cloud(std::uint32_t i, const Mat3& R, const Vec3& p, PointsWithNormals::Ptr points, double cell)
+  Reference(std::uint32_t i, const Mat3& R, const Vec3& p, PointsWithNormals::Ptr points,
+            double cell)
       : id(i), R_w_b(R), p_w_b(p), target(points), grid(*points, cell) {}
+};
+
+struct AicpRegistrar::Candidate {
+  std::uint32_t id = 0;
+  Mat3 R_w_b = Mat3::Identity();  // its corrected base pose
+  Vec3 p_w_b = Vec3::Zero();
+  Points::Ptr points;  // filtered, aligned, in the world frame
 };
 
 AicpRegistrar::AicpRegistrar(const LidarGeometry& geometry, const AicpParams& params)
@@ -48,14 +56,14 @@ AicpRegistrar::~AicpRegistrar() = default;
 
 bool AicpRegistrar::has_reference() const { return reference_ != nullptr; }
 
-std::unique_ptr<AicpRegistrar::Cloud> AicpRegistrar::prepare(const Reading& r,
-                                                             std::int64_t id) const {
-  const Points::Ptr voxels = voxel_filter(*r.points, params_.voxel_leaf_m);
-  const Vec3 viewpoint = r.p_w_b + r.R_w_b * geometry_.t_base_spindle;
-  PointsWithNormals::Ptr cloud = with_normals(*voxels, params_.normal_neighbours, viewpoint);
+std::unique_ptr<AicpRegistrar::Reference> AicpRegistrar::make_reference(
+    std::uint32_t id, const Mat3& R_w_b, const Vec3& p_w_b, const Points& points) const {
+  // Normals, the kd-tree and the occupancy are built once per reference, not per reading: a
+  // reading is matched by its points alone.
+  const Vec3 viewpoint = p_w_b + R_w_b * geometry_.t_base_spindle;
+  PointsWithNormals::Ptr cloud = with_normals(points, params_.normal_neighbours, viewpoint);
   if (static_cast<int>(cloud->size()) < params_.min_points) return nullptr;
-  return std::make_unique<Cloud>(static_cast<std::uint32_t>(id), r.R_w_b, r.p_w_b, cloud,
-                                 params_.overlap_cell_m);
+  return std::make_unique<Reference>(id, R_w_b, p_w_b, cloud, params_.overlap_cell_m);
 }
 
 namespace {
@@ -82,45 +90,55 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     res.outcome = AicpOutcome::kInvalidInput;
     return res;
   }
-  std::unique_ptr<Cloud> cloud = prepare(reading, next_id_);
-  if (!cloud) {
-    res.points = 0;
-    return res;
-  }
-  res.points = static_cast<int>(cloud->target.cloud->size());
-  if (!reference_) {
+  const Points::Ptr voxels = voxel_filter(*reading.points, params_.voxel_leaf_m);
+  res.points = static_cast<int>(voxels->size());
+  if (res.points < params_.min_points) return res;  // kTooFewPoints
+  // This reading as the reference (the first, or after a reset).
+  auto become_reference = [&](AicpOutcome outcome) {
+    std::unique_ptr<Reference> ref =
+        make_reference(next_id_, reading.R_w_b, reading.p_w_b, *voxels);
+    if (!ref) return res;  // too few points with a normal: kTooFewPoints
     ++next_id_;
-    reference_ = std::move(cloud);
-    res.outcome = AicpOutcome::kReferenceSet;
+    reference_ = std::move(ref);
+    last_aligned_.reset();
+    res.outcome = outcome;
     res.reference_id = reference_->id;
     return res;
+  };
+  if (!reference_) return become_reference(AicpOutcome::kReferenceSet);
+  Points::Ptr subset = voxels;
+  if (params_.max_reading_points > 0 && res.points > params_.max_reading_points) {
+    const std::size_t stride =
+        (voxels->size() + static_cast<std::size_t>(params_.max_reading_points) - 1) /
+        static_cast<std::size_t>(params_.max_reading_points);
+    subset.reset(new Points);
+    subset->reserve(voxels->size() / stride + 1);
+    for (std::size_t i = 0; i < voxels->size(); i += stride) subset->push_back((*voxels)[i]);
   }
-  const PointsWithNormals& points = *cloud->target.cloud;
+  const Points& points = *subset;
   auto omega = [&] {
     return overlap(points, reference_->grid, reference_->R_w_b, reference_->p_w_b, geometry_,
                    params_);
   };
   res.overlap = omega();
   if (res.overlap < params_.reference_update_overlap) {
-    if (last_aligned_ && last_aligned_->id != reference_->id) {
-      // Forced reference update: the latest successfully aligned cloud (paper §V-C).
-      reference_ = std::move(last_aligned_);
-      res.reference_updated = true;
-      res.overlap = omega();
-    } else {
-      ++next_id_;
-      reference_ = std::move(cloud);
-      last_aligned_.reset();
-      res.outcome = AicpOutcome::kReferenceReset;
-      res.reference_id = reference_->id;
-      return res;
-    }
+    // Forced reference update: the latest successfully aligned cloud (paper §V-C).
+    std::unique_ptr<Reference> promoted;
+    if (last_aligned_)
+      promoted = make_reference(last_aligned_->id, last_aligned_->R_w_b, last_aligned_->p_w_b,
+                                *last_aligned_->points);
+    last_aligned_.reset();
+    if (!promoted) return become_reference(AicpOutcome::kReferenceReset);
+    reference_ = std::move(promoted);
+    res.reference_updated = true;
+    res.overlap = omega();
   }
   res.reference_id = reference_->id;
   res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
   const IcpResult icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_);
   res.iterations = icp.iterations;
   res.kept = icp.kept;
+  res.matched_fraction = static_cast<double>(icp.matches) / static_cast<double>(points.size());
   if (icp.kept < 6 || icp.matches < params_.min_points / 4) {
     res.outcome = AicpOutcome::kNoMatches;
     return res;
@@ -171,19 +189,18 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   }
   res.outcome = AicpOutcome::kAligned;
   // This cloud, aligned, is the candidate for the next forced reference update.
-  PointsWithNormals::Ptr aligned(new PointsWithNormals(points));
-  for (auto& p : aligned->points) {
+  auto candidate = std::make_unique<Candidate>();
+  candidate->id = next_id_++;
+  candidate->R_w_b = res.R_w_b;
+  candidate->p_w_b = res.p_w_b;
+  candidate->points.reset(new Points(*voxels));
+  for (auto& p : candidate->points->points) {
     const Vec3 q = icp.R * p.getVector3fMap().cast<double>() + icp.t;
-    const Vec3 n = icp.R * p.getNormalVector3fMap().cast<double>();
     p.x = static_cast<float>(q.x());
     p.y = static_cast<float>(q.y());
     p.z = static_cast<float>(q.z());
-    p.normal_x = static_cast<float>(n.x());
-    p.normal_y = static_cast<float>(n.y());
-    p.normal_z = static_cast<float>(n.z());
   }
-  last_aligned_ =
-      std::make_unique<Cloud>(next_id_++, res.R_w_b, res.p_w_b, aligned, params_.overlap_cell_m);
+  last_aligned_ = std::move(candidate);
   return res;
 }
 

@@ -25,14 +25,15 @@ bool OccupancyGrid::occupied(const Vec3& p) const {
   return std::binary_search(keys_.begin(), keys_.end(), key(p));
 }
 
-double overlap(const PointsWithNormals& reading, const OccupancyGrid& reference_cells,
+template <typename ReadingPoint>
+double overlap(const pcl::PointCloud<ReadingPoint>& reading, const OccupancyGrid& reference_cells,
                const Mat3& R_w_ref, const Vec3& p_w_ref, const LidarGeometry& geometry,
                const AicpParams& params) {
   if (reading.empty()) return 0.0;
   const Vec3 sensor = p_w_ref + R_w_ref * geometry.t_base_spindle;
   std::size_t inside = 0;
   for (const auto& q : reading.points) {
-    const Vec3 p = q.getVector3fMap().cast<double>();
+    const Vec3 p(static_cast<double>(q.x), static_cast<double>(q.y), static_cast<double>(q.z));
     const Vec3 d = p - sensor;
     const double range = d.norm();
     if (range < params.min_range_m || range > params.max_range_m) continue;
@@ -41,5 +42,11 @@ double overlap(const PointsWithNormals& reading, const OccupancyGrid& reference_
   }
   return static_cast<double>(inside) / static_cast<double>(reading.size());
 }
+
+template double overlap<pcl::PointXYZ>(const Points&, const OccupancyGrid&, const Mat3&,
+                                       const Vec3&, const LidarGeometry&, const AicpParams&);
+template double overlap<pcl::PointNormal>(const PointsWithNormals&, const OccupancyGrid&,
+                                          const Mat3&, const Vec3&, const LidarGeometry&,
+                                          const AicpParams&);
 
 }  // namespace legato::aicp

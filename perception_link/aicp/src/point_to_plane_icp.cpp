@@ -49,8 +49,10 @@ double quantile(const std::vector<double>& sorted, double q) {
   return (1.0 - f) * sorted[i] + f * sorted[j];
 }
 
-IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget& reference,
-                             double keep_ratio, const AicpParams& params) {
+template <typename ReadingPoint>
+IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
+                             const MatchTarget& reference, double keep_ratio,
+                             const AicpParams& params) {
   IcpResult res;
   const PointsWithNormals& ref = *reference.cloud;
   if (reading.empty() || ref.empty()) return res;
@@ -65,7 +67,10 @@ IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget
   auto match = [&](const Mat3& R, const Vec3& t) {
     matches.clear();
     for (std::size_t i = 0; i < reading.size(); ++i) {
-      moved[i] = R * reading[i].getVector3fMap().cast<double>() + t;
+      const ReadingPoint& p = reading[i];
+      moved[i] =
+          R * Vec3(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)) +
+          t;
       pcl::PointNormal q;
       q.x = static_cast<float>(moved[i].x());
       q.y = static_cast<float>(moved[i].y());
@@ -74,12 +79,18 @@ IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget
       if (static_cast<double>(dist2[0]) > max_d2) continue;
       matches.push_back({static_cast<int>(i), index[0], static_cast<double>(dist2[0])});
     }
-    // Sorted by distance, ties by index: the same input gives the same kept set.
-    std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
+    // The closest `kept` first (by distance, ties by index: a total order, so the same input
+    // gives the same kept set); the rest in no order.
+    const auto kept = std::min(
+        static_cast<std::size_t>(std::lround(keep_ratio * static_cast<double>(reading.size()))),
+        matches.size());
+    const auto closer = [](const Match& a, const Match& b) {
       return a.distance2 < b.distance2 || (a.distance2 == b.distance2 && a.reading < b.reading);
-    });
-    const auto kept = static_cast<std::size_t>(std::lround(keep_ratio * reading.size()));
-    return std::min(kept, matches.size());
+    };
+    if (kept > 0 && kept < matches.size())
+      std::nth_element(matches.begin(), matches.begin() + static_cast<std::ptrdiff_t>(kept - 1),
+                       matches.end(), closer);
+    return kept;
   };
   auto residual = [&](const Match& m, Vec3& n) {
     const pcl::PointNormal& q = ref[static_cast<std::size_t>(m.reference)];
@@ -144,5 +155,11 @@ IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget
   std::sort(res.kept_residuals.begin(), res.kept_residuals.end());
   return res;
 }
+
+template IcpResult point_to_plane_icp<pcl::PointXYZ>(const Points&, const MatchTarget&, double,
+                                                     const AicpParams&);
+template IcpResult point_to_plane_icp<pcl::PointNormal>(const PointsWithNormals&,
+                                                        const MatchTarget&, double,
+                                                        const AicpParams&);
 
 }  // namespace legato::aicp

@@ -126,7 +126,11 @@ TEST(AicpRegistrar, RefusesAWrongInitialGuess) {
   // 1.5 m and 40 deg off: ICP settles on a wrong alignment or finds no matches.
   const AicpResult a =
       reg.process(reading_with_error(*test::room(kNoise, 2), rpy(0, 0, 0.7), {1.5, 1.0, 0.0}));
-  EXPECT_NE(a.outcome, AicpOutcome::kAligned) << outcome_name(a.outcome);
+  EXPECT_NE(a.outcome, AicpOutcome::kAligned)
+      << outcome_name(a.outcome) << ": " << a.p_w_b.transpose() << ", " << angle_deg(a.R_w_b)
+      << " deg, residual " << a.residual_mean_m << " Q(Omega) " << a.residual_q_overlap_m
+      << " overlap " << a.overlap << " matched " << a.matched_fraction << " c "
+      << a.constraint_translation << " / " << a.constraint_rotation;
 }
 
 TEST(AicpRegistrar, ForcedReferenceUpdateTakesTheLatestAlignedCloud) {

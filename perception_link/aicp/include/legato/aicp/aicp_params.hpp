@@ -10,6 +10,9 @@ struct AicpParams {
   double voxel_leaf_m = 0.08;  // voxel grid
   int normal_neighbours = 12;  // points in each normal's plane fit
   int min_points = 300;        // a cloud with fewer after filtering is refused
+  // A reading with more points after the voxel grid is matched by an even subset of them (every
+  // k-th point): the ICP's cost is its nearest-neighbour searches. The reference keeps them all.
+  int max_reading_points = 12000;
   // ICP (point-to-plane).
   double max_correspondence_m = 0.5;  // matches farther apart are never used
   int max_iterations = 60;
@@ -24,7 +27,7 @@ struct AicpParams {
   // Alignability: the weakest direction of the matched normals must carry at least this share
   // of the constraint (translation; rotation scaled by the cloud's radius). A corridor has ~0
   // along its axis.
-  double min_constraint = 0.02;
+  double min_constraint = 0.03;
   // Overlap (Omega): reading points inside the reference's field of view and range that fall in
   // a cell of this size occupied by the reference.
   double overlap_cell_m = 0.4;

@@ -37,6 +37,7 @@ struct AicpResult {
   int iterations = 0;
   int points = 0;  // in the filtered reading
   int kept = 0;
+  double matched_fraction = 0.0;  // reading points with a reference point within max_correspondence
   double constraint_translation = 0.0;  // the weakest direction's share (alignability)
   double constraint_rotation = 0.0;
   bool reference_updated = false;  // the reference was replaced before this alignment
@@ -61,13 +62,15 @@ class AicpRegistrar {
   [[nodiscard]] bool has_reference() const;
 
  private:
-  struct Cloud;  // a filtered cloud with normals, its sensor's base pose, occupancy and tree
-  std::unique_ptr<Cloud> prepare(const Reading& r, std::int64_t id) const;
+  struct Reference;  // a filtered cloud with normals, its sensor's base pose, occupancy and tree
+  struct Candidate;  // an aligned reading: the reference after the next forced update
+  std::unique_ptr<Reference> make_reference(std::uint32_t id, const Mat3& R_w_b, const Vec3& p_w_b,
+                                            const Points& points) const;
 
   LidarGeometry geometry_;
   AicpParams params_;
-  std::unique_ptr<Cloud> reference_;
-  std::unique_ptr<Cloud> last_aligned_;  // the latest successfully aligned cloud (aligned)
+  std::unique_ptr<Reference> reference_;
+  std::unique_ptr<Candidate> last_aligned_;  // the latest successfully aligned reading
   std::uint32_t next_id_ = 1;
 };
 

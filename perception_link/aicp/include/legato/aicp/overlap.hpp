@@ -22,8 +22,9 @@ class OccupancyGrid {
 };
 
 /// Omega of `reading` (world frame) against the reference cloud `reference_cells`, whose sensor
-/// was at the base pose (R_w_ref, p_w_ref).
-double overlap(const PointsWithNormals& reading, const OccupancyGrid& reference_cells,
+/// was at the base pose (R_w_ref, p_w_ref). Instantiated for pcl::PointXYZ and pcl::PointNormal.
+template <typename ReadingPoint>
+double overlap(const pcl::PointCloud<ReadingPoint>& reading, const OccupancyGrid& reference_cells,
                const Mat3& R_w_ref, const Vec3& p_w_ref, const LidarGeometry& geometry,
                const AicpParams& params);
 

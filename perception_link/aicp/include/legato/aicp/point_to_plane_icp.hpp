@@ -37,8 +37,12 @@ struct IcpResult {
   Vec3 centroid = Vec3::Zero();
 };
 
-IcpResult point_to_plane_icp(const PointsWithNormals& reading, const MatchTarget& reference,
-                             double keep_ratio, const AicpParams& params);
+/// The reading's points only are used (its normals, if it has any, are not): instantiated for
+/// pcl::PointXYZ and pcl::PointNormal.
+template <typename ReadingPoint>
+IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
+                             const MatchTarget& reference, double keep_ratio,
+                             const AicpParams& params);
 
 /// The q-quantile (q in [0, 1]) of sorted values; 0 for none.
 double quantile(const std::vector<double>& sorted, double q);

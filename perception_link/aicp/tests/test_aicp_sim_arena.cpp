@@ -1,0 +1,274 @@
+// AICP on the simulator's LIDAR in the paper's arenas (issue 8, "simulated arenas"): the
+// Hokuyo on its spindle sweeps half a revolution from a standing base, the sweep is placed with
+// an estimator pose that is off, and the registrar must report the true pose, or refuse.
+//  - The industrial area of Experiment 2 (30 x 5 m here): a reference at one end, readings
+//    0-24 m along it, walking on or turned back. Near, alignment succeeds with error <= 5 cm /
+//    1 deg; far, where the sweeps share too little to fix the position along the arena, it is
+//    refused, never reported wrong; below 11 % overlap the reading becomes the reference.
+//  - A featureless corridor: the walls, floor and ceiling leave the axis unconstrained; the
+//    alignment is refused as degenerate, never reported.
+//  - Wrong initial guesses (metres, tens of degrees): refused, or right; never a wrong pose.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "legato/aicp/aicp_registrar.hpp"
+#include "legato/aicp/scan_accumulator.hpp"
+#include "legato/sim/spinning_lidar.hpp"
+#include "legato/sim/world.hpp"
+
+namespace legato::aicp {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Pose {
+  Mat3 R = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+};
+
+Pose yawed(double x, double y, double z, double yaw_deg) {
+  return {Eigen::AngleAxisd(yaw_deg * kDeg, Vec3::UnitZ()).toRotationMatrix(), Vec3(x, y, z)};
+}
+
+/// The estimator's pose: the true one moved by (R_err, t_err) in the world.
+Pose with_error(const Pose& truth, const Mat3& R_err, const Vec3& t_err) {
+  return {R_err * truth.R, R_err * truth.p + t_err};
+}
+
+LidarGeometry geometry_of(const sim::SpinningLidarSpec& spec) {
+  LidarGeometry g;
+  g.beams = spec.beams;
+  g.fov_rad = spec.fov_rad;
+  g.t_base_spindle = spec.t_base_spindle;
+  return g;
+}
+
+/// Half a spindle revolution (10 RPM: 3 s, 120 lines) cast from the true pose of a standing
+/// base, accumulated with the true pose.
+Reading true_sweep(const sim::World& world, const Pose& truth, std::uint64_t seed) {
+  sim::SpinningLidarSpec spec;
+  spec.seed = seed;
+  sim::SpinningLidar lidar(spec, world);
+  ScanAccumulator acc(geometry_of(spec), AicpParams{});
+  const sim::BasePoseAt true_pose = [&](double, Mat3& R, Vec3& p) {
+    R = truth.R;
+    p = truth.p;
+  };
+  const PoseLookup lookup = [&](std::int64_t, Mat3& R, Vec3& p) {
+    R = truth.R;
+    p = truth.p;
+    return true;
+  };
+  sim::LidarScan scan;
+  std::string why;
+  for (int k = 0; k < 1000; ++k) {
+    lidar.scan(k / spec.scan_rate_hz, 1'000'000'000, true_pose, scan);
+    const LineScan line{scan.start_time_ns, scan.beam_period_ns, scan.spindle_angle_start,
+                        scan.spindle_rate, scan.ranges};
+    const LineResult lr = acc.add(line, lookup, why);
+    EXPECT_NE(lr, LineResult::kRefused) << why;
+    if (lr == LineResult::kCompleted) return acc.take();
+  }
+  ADD_FAILURE() << "no sweep completed";
+  return {};
+}
+
+/// The same sweep as the accumulator places it with the estimator's pose (constant: the base
+/// stands): every point moved by T_estimate T_truth^-1.
+Reading placed_with(const Reading& sweep, const Pose& truth, const Pose& estimate) {
+  Reading r = sweep;
+  r.points.reset(new Points(*sweep.points));
+  const Mat3 R = estimate.R * truth.R.transpose();
+  const Vec3 t = estimate.p - R * truth.p;
+  for (auto& q : r.points->points) q.getVector3fMap() = (R * Vec3(q.x, q.y, q.z) + t).cast<float>();
+  r.R_w_b = estimate.R;
+  r.p_w_b = estimate.p;
+  return r;
+}
+
+double position_error(const AicpResult& r, const Pose& truth) { return (r.p_w_b - truth.p).norm(); }
+double rotation_error_deg(const AicpResult& r, const Pose& truth) {
+  return Eigen::AngleAxisd(r.R_w_b.transpose() * truth.R).angle() / kDeg;
+}
+
+/// Experiment 2's industrial area, 30 m long here so that a reading can stand beyond the
+/// reference's 15 m range window, with patches of rubble along its sides as a real site has.
+/// The arena's walls and crates are axis-aligned: a face across the arena is seen from one side
+/// only, so two sweeps 13 m apart share almost none; the floor's relief (ramps, rock beds,
+/// rubble) is seen from both and fixes the position along the arena.
+const sim::World& industrial() {
+  static const sim::World w([] {
+    sim::WorldSpec spec = sim::industrial_arena(30.0);
+    for (double x = 1.0; x < 26.0; x += 5.0) {
+      spec.rock_beds.push_back({x, x + 1.5, 1.0, 2.2, 0.15, 0.25, 0.2});
+      spec.rock_beds.push_back({x + 2.5, x + 4.0, -2.2, -1.2, 0.15, 0.25, 0.2});
+    }
+    return spec;
+  }());
+  return w;
+}
+
+/// The base stands 0.6 m above the smooth floor (ramps).
+Pose standing(const sim::World& w, double x, double y, double yaw_deg) {
+  return yawed(x, y, w.base_floor_height(x) + 0.6, yaw_deg);
+}
+
+const Mat3 kSmallRotationError =
+    Eigen::AngleAxisd(1.5 * kDeg, Vec3(0.2, -0.3, 0.93).normalized()).toRotationMatrix();
+const Vec3 kSmallTranslationError(0.08, -0.06, 0.04);
+
+void print(const char* what, const AicpResult& r, const Pose& truth) {
+  std::printf(
+      "%s: %s, overlap %.3f, keep %.2f, %d iterations, residual mean %.1f Q50 %.1f "
+      "Q(Omega) %.1f mm, constraint %.4f / %.4f",
+      what, outcome_name(r.outcome), r.overlap, r.keep_ratio, r.iterations, 1e3 * r.residual_mean_m,
+      1e3 * r.residual_q50_m, 1e3 * r.residual_q_overlap_m, r.constraint_translation,
+      r.constraint_rotation);
+  if (r.outcome == AicpOutcome::kAligned)
+    std::printf(", error %.1f mm / %.3f deg", 1e3 * position_error(r, truth),
+                rotation_error_deg(r, truth));
+  std::printf("\n");
+}
+
+/// One reading per offset along the arena, walking away from the reference (facing on, yaw 8
+/// deg) or having turned back (yaw 180), 8 cm and 1.5 deg off: what the registrar says.
+struct Trial {
+  double offset_m, yaw_deg;
+  AicpResult result;
+  Pose truth;
+};
+
+const std::vector<Trial>& trials() {
+  static const std::vector<Trial> out = [] {
+    const sim::World& w = industrial();
+    const Reading reference = true_sweep(w, standing(w, 0.0, 0.0, 0.0), 11);
+    std::vector<Trial> t;
+    std::uint64_t seed = 12;
+    for (double yaw : {8.0, 180.0}) {
+      for (double offset : {0.0, 3.0, 6.0, 9.0, 12.0, 13.0, 14.0, 16.0, 18.0, 20.0, 22.0, 24.0}) {
+        AicpRegistrar reg(geometry_of({}), AicpParams{});
+        EXPECT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
+        const Pose truth = standing(w, offset, 0.3, yaw);
+        const Pose guess = with_error(truth, kSmallRotationError, kSmallTranslationError);
+        const Reading reading = placed_with(true_sweep(w, truth, seed++), truth, guess);
+        t.push_back({offset, yaw, reg.process(reading), truth});
+        char what[64];
+        std::snprintf(what, sizeof what, "yaw %3.0f, %4.1f m", yaw, offset);
+        print(what, t.back().result, truth);
+      }
+    }
+    return t;
+  }();
+  return out;
+}
+
+std::string trial_name(const Trial& t) {
+  char s[48];
+  std::snprintf(s, sizeof s, "yaw %.0f deg, %.0f m on", t.yaw_deg, t.offset_m);
+  return s;
+}
+
+TEST(AicpSimArena, AlignsAsTheOverlapFalls) {
+  // Walking on: aligned to 5 cm / 1 deg out to 9 m (overlap ~0.4); turned back, to 13 m (~0.6).
+  double lowest_aligned = 1.0;
+  for (const Trial& t : trials()) {
+    if (t.offset_m > (t.yaw_deg < 90.0 ? 9.0 : 13.0)) continue;
+    SCOPED_TRACE(trial_name(t));
+    ASSERT_EQ(t.result.outcome, AicpOutcome::kAligned) << outcome_name(t.result.outcome);
+    EXPECT_LT(position_error(t.result, t.truth), 0.05);
+    EXPECT_LT(rotation_error_deg(t.result, t.truth), 1.0);
+    lowest_aligned = std::min(lowest_aligned, t.result.overlap);
+  }
+  EXPECT_LT(lowest_aligned, 0.45);
+}
+
+TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
+  // Farther on, the sweeps share little but walls and floor along the arena and the alignment
+  // slides along it: it must be refused (eq. 7-9 or alignability), never reported. Below 11 %
+  // overlap, with no aligned sweep to take, the reading becomes the reference.
+  int refused = 0, resets = 0;
+  for (const Trial& t : trials()) {
+    SCOPED_TRACE(trial_name(t));
+    const AicpResult& r = t.result;
+    if (r.outcome == AicpOutcome::kAligned) {
+      EXPECT_LT(position_error(r, t.truth), 0.05);
+      EXPECT_LT(rotation_error_deg(r, t.truth), 1.0);
+      EXPECT_GE(r.overlap, 0.11);
+    } else if (r.outcome == AicpOutcome::kReferenceReset) {
+      EXPECT_LT(r.overlap, 0.11);
+      ++resets;
+    } else {
+      EXPECT_TRUE(r.outcome == AicpOutcome::kDegenerate ||
+                  r.outcome == AicpOutcome::kResidualTooHigh)
+          << outcome_name(r.outcome);
+      ++refused;
+    }
+  }
+  EXPECT_GE(refused, 4);
+  EXPECT_GE(resets, 2);
+}
+
+TEST(AicpSimArena, RefusesADegenerateCorridor) {
+  // 80 m long, 2 m wide, 3 m high, plain: nothing fixes the position along x within 15 m.
+  sim::WorldSpec spec;
+  spec.name = "corridor";
+  spec.x_min = -40.0;
+  spec.x_max = 40.0;
+  spec.y_min = -1.0;
+  spec.y_max = 1.0;
+  spec.ceiling_height = 3.0;
+  spec.boxes = {{Vec3(-40, 1.0, 0), Vec3(40, 1.3, 3.0), sim::Texture::kPlainWall},
+                {Vec3(-40, -1.3, 0), Vec3(40, -1.0, 3.0), sim::Texture::kPlainWall},
+                {Vec3(-40, -1.3, 3.0), Vec3(40, 1.3, 3.3), sim::Texture::kCeiling}};
+  const sim::World w(spec);
+  AicpRegistrar reg(geometry_of({}), AicpParams{});
+  const Pose ref_pose = yawed(0.0, 0.0, 0.6, 0.0);
+  ASSERT_EQ(reg.process(true_sweep(w, ref_pose, 31)).outcome, AicpOutcome::kReferenceSet);
+  const Pose truth = yawed(1.0, 0.1, 0.6, 3.0);
+  const Pose guess = with_error(truth, kSmallRotationError, Vec3(0.3, -0.04, 0.03));
+  const AicpResult r = reg.process(placed_with(true_sweep(w, truth, 32), truth, guess));
+  print("corridor", r, truth);
+  EXPECT_EQ(r.outcome, AicpOutcome::kDegenerate);
+  EXPECT_LT(r.constraint_translation, 0.1 * AicpParams{}.min_constraint);
+}
+
+TEST(AicpSimArena, RefusesWrongInitialGuesses) {
+  const sim::World& w = industrial();
+  const Reading reference = true_sweep(w, standing(w, 1.0, 0.0, 0.0), 41);
+  const Pose truth = standing(w, 4.0, -0.4, 5.0);
+  const Reading sweep = true_sweep(w, truth, 42);
+  struct Guess {
+    double yaw_deg;
+    Vec3 t;
+  };
+  int refused = 0;
+  for (const Guess& g : {Guess{40.0, Vec3(1.5, 0.5, 0.0)}, Guess{90.0, Vec3::Zero()},
+                         Guess{0.0, Vec3(0.0, 2.5, 0.0)}, Guess{-25.0, Vec3(-2.0, 0.0, 0.3)},
+                         Guess{180.0, Vec3(1.0, 0.0, 0.0)}}) {
+    AicpRegistrar reg(geometry_of({}), AicpParams{});
+    ASSERT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
+    // The error turns the guess about the base, not about the world origin.
+    const Mat3 R_err = Eigen::AngleAxisd(g.yaw_deg * kDeg, Vec3::UnitZ()).toRotationMatrix();
+    const Pose guess{R_err * truth.R, truth.p + g.t};
+    const AicpResult r = reg.process(placed_with(sweep, truth, guess));
+    char what[64];
+    std::snprintf(what, sizeof what, "guess %.0f deg, %.1f m off", g.yaw_deg, g.t.norm());
+    print(what, r, truth);
+    if (r.outcome == AicpOutcome::kAligned) {
+      // Accepted only when ICP found the true pose after all.
+      EXPECT_LT(position_error(r, truth), 0.05);
+      EXPECT_LT(rotation_error_deg(r, truth), 1.0);
+    } else {
+      ++refused;
+    }
+  }
+  EXPECT_GE(refused, 4);
+}
+
+}  // namespace
+}  // namespace legato::aicp
