@@ -198,6 +198,8 @@ estimator:
     max_in_flight: 256               # corrections held in the history at once (each stays until
                                      # its entry leaves the ring: VO 10 Hz + AICP over 10 s ~ 105)
     aicp_fusion: position_orientation  # position_orientation (6 dof) | position_yaw (4 dof)
+    max_consecutive_aicp_gated: 1    # AICP poses gated this often in a row: the next is applied
+                                     # without the gate (the filter drifted past its covariance)
 
 # CAN buses and the devices on them (docs/can_protocols.md has every frame layout and key). The
 # section is optional: without it the same layout is assumed (DriversConfig's default in

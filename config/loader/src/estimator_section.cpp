@@ -104,6 +104,8 @@ void read_corrections(const MapReader& m, CorrectionParams& p) {
       m.number_or("future_tolerance_s", p.future_tolerance_s, Bound::kNonNegative);
   if (p.future_tolerance_s > 10.0) m.fail_at("future_tolerance_s", "must be at most 10 s");
   if (auto v = m.find("max_in_flight")) p.max_in_flight = read_int_in(*v, 1, 4096, "in 1..4096");
+  if (auto v = m.find("max_consecutive_aicp_gated"))
+    p.max_consecutive_aicp_gated = read_int_in(*v, 0, 1'000'000, "in 0..1000000");
   if (auto v = m.find("aicp_fusion")) {
     const std::string mode = v->string();
     if (mode == "position_orientation") {
@@ -169,7 +171,7 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
               p.gating);
   read_corrections(
       m.optional_map("corrections", {"max_refilter_steps_per_tick", "future_tolerance_s",
-                                     "max_in_flight", "aicp_fusion"}),
+                                     "max_in_flight", "aicp_fusion", "max_consecutive_aicp_gated"}),
       p.corrections);
   return p;
 }

@@ -1,5 +1,7 @@
 #include "legato/estimator/correction_models.hpp"
 
+#include <limits>
+
 namespace legato {
 namespace {
 
@@ -36,7 +38,8 @@ UpdateReport apply_visual_odometry(FilterState& s, const Correction& c,
 }
 
 UpdateReport apply_aicp(FilterState& s, const Correction& c, const ImuMounting& m,
-                        const EstimatorParams& p) {
+                        const EstimatorParams& p, bool ungated) {
+  constexpr double kNoGate = std::numeric_limits<double>::infinity();
   const double dt = seconds(s.time_ns - c.t_end_ns);
   const Mat3 R_wb_m = c.rotation.normalized().toRotationMatrix();
   // Measured IMU pose, moved to the entry's time with the state's motion.
@@ -60,7 +63,7 @@ UpdateReport apply_aicp(FilterState& s, const Correction& c, const ImuMounting& 
     Eigen::Matrix<double, 6, kStateDim> H = Eigen::Matrix<double, 6, kStateDim>::Zero();
     H.block<3, 3>(0, kPos).setIdentity();
     H.block<3, 3>(3, kAtt).setIdentity();
-    return update_dense<6>(s.x, s.P, r, H, Ri, p.gating.chi2_6dof, hold);
+    return update_dense<6>(s.x, s.P, r, H, Ri, ungated ? kNoGate : p.gating.chi2_6dof, hold);
   }
   // Position + yaw: the world-z component of the rotation error R_m R^T; d(yaw)/d(dtheta) = e_z^T
   // R.
@@ -77,7 +80,7 @@ UpdateReport apply_aicp(FilterState& s, const Correction& c, const ImuMounting& 
   R4.block<3, 1>(0, 3) = Ri.topRightCorner<3, 3>() * ez_R.transpose();
   R4.block<1, 3>(3, 0) = R4.block<3, 1>(0, 3).transpose();
   R4(3, 3) = ez_R * Ri.bottomRightCorner<3, 3>() * ez_R.transpose();
-  return update_dense<4>(s.x, s.P, r, H, R4, p.gating.chi2_4dof, hold);
+  return update_dense<4>(s.x, s.P, r, H, R4, ungated ? kNoGate : p.gating.chi2_4dof, hold);
 }
 
 }  // namespace legato

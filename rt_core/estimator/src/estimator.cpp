@@ -68,6 +68,7 @@ void Estimator::start_at(const FilterState& state) {
   }
   history_.clear();
   recent_ids_.clear();
+  consecutive_aicp_gated_ = 0;
   refiltering_ = false;
   predicted_ = to_base(filter_, 0);
 }
@@ -128,8 +129,14 @@ void Estimator::apply_corrections(std::int64_t seq, FilterState& s) {
   for (std::int16_t i = history_.at(seq).first_correction; i >= 0; i = pool_.at(i).next) {
     StoredCorrection& sc = pool_.at(i);
     UpdateReport rep;
-    if (sc.c.source == CorrectionSource::kAicp) {
-      rep = apply_aicp(s, sc.c, mount, params_);
+    const bool aicp = sc.c.source == CorrectionSource::kAicp;
+    if (aicp) {
+      // AICP poses that keep disagreeing with the filter, each passing the registration's own
+      // success tests, mean the filter has drifted beyond its covariance (leg odometry's bias):
+      // after max_consecutive_aicp_gated in a row the next is applied without the gate.
+      if (!sc.evaluated)
+        sc.forced = consecutive_aicp_gated_ >= params_.corrections.max_consecutive_aicp_gated;
+      rep = apply_aicp(s, sc.c, mount, params_, sc.forced);
     } else {
       NominalState start;
       if (!state_at(sc.c.t_start_ns, start)) {  // its start left the ring (overrun)
@@ -140,10 +147,16 @@ void Estimator::apply_corrections(std::int64_t seq, FilterState& s) {
     }
     if (!sc.evaluated) {
       sc.evaluated = true;
-      if (rep.outcome == UpdateOutcome::kApplied)
+      if (rep.outcome == UpdateOutcome::kApplied) {
         ++counters_.corrections_applied;
-      else
+        if (aicp) {
+          if (sc.forced) ++counters_.corrections_forced;
+          consecutive_aicp_gated_ = 0;
+        }
+      } else {
         ++counters_.corrections_gated;
+        if (aicp) ++consecutive_aicp_gated_;
+      }
     }
   }
   s.angular_velocity = history_.at(seq).gyro - s.x.gyro_bias;

@@ -293,6 +293,43 @@ TEST(Refilter, RingBoundaryAndRestartKeepThePoolHonest) {
   }
 }
 
+TEST(Refilter, AicpGatedInARowForcesTheNext) {
+  // AICP poses that agree with each other and are 0.5 m off the filter (a filter that drifted
+  // past its covariance): the first is gated, the next is applied without the gate and moves the
+  // estimate. With the count at 1000 both are gated and the estimate stays.
+  const std::vector<sim::SimSample> s = trot_samples(10.0, 36);
+  for (int limit : {1, 1000}) {
+    std::mt19937_64 rng(15);
+    EstimatorParams p = params(8);
+    ASSERT_EQ(p.corrections.max_consecutive_aicp_gated, 1);
+    p.corrections.max_consecutive_aicp_gated = limit;
+    Estimator est(test::hyq().robot, p);
+    Vec3 before = Vec3::Zero();
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      est.tick(s[k].imu, s[k].joints);
+      for (std::size_t at : {6000u, 6500u}) {
+        if (k != at + 300) continue;
+        Correction off = test::aicp_from_truth(s, at, static_cast<std::uint32_t>(at), rng);
+        off.translation.z() += 0.5;
+        if (at == 6500u) before = est.posterior().x.position;
+        EXPECT_EQ(est.attach_correction(off), AttachResult::kAttached);
+      }
+    }
+    const bool forced = limit == 1;
+    EXPECT_EQ(est.counters().corrections_gated, forced ? 1u : 2u);
+    EXPECT_EQ(est.counters().corrections_applied, forced ? 1u : 0u);
+    EXPECT_EQ(est.counters().corrections_forced, forced ? 1u : 0u);
+    // The forced pose pulls the filter up by more than half the 0.5 m (a Kalman update: the
+    // filter's few centimetres against the pose's 2 cm).
+    const double rise = est.posterior().x.position.z() - before.z();
+    if (forced) {
+      EXPECT_GT(rise, 0.25);
+    } else {
+      EXPECT_LT(std::abs(rise), 0.05);
+    }
+  }
+}
+
 TEST(Refilter, AicpPositionYawIgnoresRollAndPitch) {
   // A pose whose roll is 5 deg off (10 sigma) but whose position and yaw are right: fused as full
   // orientation it fails its gate; fused as position + yaw it is applied.

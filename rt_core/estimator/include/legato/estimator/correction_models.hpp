@@ -25,8 +25,9 @@ UpdateReport apply_visual_odometry(FilterState& s, const Correction& c,
                                    const NominalState& at_start, const ImuMounting& m,
                                    const EstimatorParams& p);
 
+/// `ungated`: applied whatever its Mahalanobis distance (a forced re-localisation).
 UpdateReport apply_aicp(FilterState& s, const Correction& c, const ImuMounting& m,
-                        const EstimatorParams& p);
+                        const EstimatorParams& p, bool ungated = false);
 
 /// Linear interpolation of position, velocity and biases and slerp of the attitude between two
 /// nominal states at fraction a in [0, 1].

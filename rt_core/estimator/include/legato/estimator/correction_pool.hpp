@@ -13,6 +13,7 @@ struct StoredCorrection {
   std::int16_t next = -1;  // next correction attached at the same entry (sorted by capture time)
   bool in_use = false;
   bool evaluated = false;  // counted as applied or gated on its first evaluation
+  bool forced = false;     // AICP: applied without the gate (set on its first evaluation)
 };
 
 class CorrectionPool {

@@ -35,6 +35,7 @@ struct EstimatorCounters {
   std::uint64_t corrections_refused_pool_full = 0;
   std::uint64_t corrections_applied = 0;  // on their first evaluation
   std::uint64_t corrections_gated = 0;    // Mahalanobis gate, on their first evaluation
+  std::uint64_t corrections_forced = 0;   // AICP applied ungated after max_consecutive_aicp_gated
   std::uint64_t refilter_restarts = 0;    // a correction landed behind the running cursor
   std::uint64_t refilter_overruns = 0;    // the ring overwrote entries the cursor still needed
 };

@@ -152,6 +152,7 @@ class Estimator {
   std::array<bool, kMaxLegs> impact_active_{};
   LegOdometryMeasurement last_lo_{};
   std::int32_t consecutive_lo_refusals_ = 0;
+  std::int32_t consecutive_aicp_gated_ = 0;      // AICP poses gated in a row (first evaluations)
   StepKind head_step_kind_ = StepKind::kAnchor;  // how the live filter reached this tick
   Vec3 gyro_bias_reference_ = Vec3::Zero();      // fixed at start: leg odometry's rate offset
   EstimatorCounters counters_{};

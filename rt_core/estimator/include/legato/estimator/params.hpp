@@ -95,6 +95,8 @@ struct CorrectionParams {
   /// re-filterings) until its entry leaves the ring. VO at 10 Hz + AICP over 10 s: ~105.
   int max_in_flight = 256;
   AicpFusion aicp_fusion = AicpFusion::kPositionOrientation;
+  /// AICP poses gated this many times in a row: the next one is applied without the gate.
+  int max_consecutive_aicp_gated = 1;
 };
 
 struct EstimatorParams {
