@@ -4,12 +4,13 @@ add_library(legato_sim STATIC ${LEGATO_SIM_SOURCES})
 target_include_directories(legato_sim PUBLIC include)
 target_link_libraries(legato_sim PUBLIC legato_estimator PRIVATE legato_options)
 
-# legato-sim runs the VO (IMU-LO-VO rows): it is built with the perception programs (OpenCV).
+# legato-sim runs the VO and AICP (the IMU-LO-VO and -AICP rows): it is built with the
+# perception programs (OpenCV, PCL).
 if(LEGATO_BUILD_PERCEPTION)
-  add_executable(legato-sim tools/legato_sim_main.cpp tools/run_scenario.cpp tools/run_report.cpp
-                 tools/play_can.cpp tools/compare_hil.cpp)
+  add_executable(legato-sim tools/legato_sim_main.cpp tools/run_scenario.cpp tools/run_aicp.cpp
+                 tools/run_report.cpp tools/play_can.cpp tools/compare_hil.cpp)
   target_link_libraries(legato-sim PRIVATE legato_sim legato_eval legato_config legato_drivers
-                        legato_vo legato_options)
+                        legato_vo legato_aicp legato_options)
   target_compile_definitions(legato-sim PRIVATE LEGATO_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 

@@ -25,7 +25,8 @@ for k in ("xyz", "xy", "x", "y", "z"):
     assert isinstance(run["ddt_cm_per_m"][k], (int, float)), k
 assert run["ddt_cm_per_m"]["xyz"] > 0.0
 assert isinstance(run["yaw_drift_deg_per_s"], (int, float))
-assert run["realtime_factor"] > 1.0
+# The pass renders the camera and runs VO and AICP for two runs each: not real time here.
+assert run["realtime_factor"] > 0.3
 vo = [r for r in d["runs"] if r["config"] == "imu-lo-vo"]
 assert len(vo) == 1 and vo[0]["imu"] == "fog" and vo[0]["dir"] == "fog-imu-lo-vo", d["runs"]
 v = vo[0]["vo"]
@@ -34,11 +35,26 @@ assert v["refused"] == 0 and v["attached"] >= v["windows"] - 1, v
 assert vo[0]["correction_magnitude_m"] > 0.0, vo[0]
 # The VO windows bring the drift down (paper Table II: 3.27 -> 1.67 cm/m).
 assert vo[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (vo[0], run)
+# AICP: exp1's LIDAR at 10 RPM sweeps every 3 s; the first sweep is the reference and the others
+# align to it and reach the estimator 610 ms after their end (seed 3: 8 and 7 of 9 aligned).
+# Being localised against the reference, the pose error at each sweep (eq. 11) falls by more
+# than half, and the drift with it.
+for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
+    a = [r for r in d["runs"] if r["config"] == cfg]
+    assert len(a) == 1 and a[0]["dir"] == "fog-" + cfg, d["runs"]
+    s = a[0]["aicp"]
+    assert s["sweeps"] >= 8 and s["references"] == 1, s
+    assert s["aligned"] >= s["sweeps"] // 2, s
+    assert s["attached"] + s["refused"] + s["pending"] == s["aligned"], s
+    assert s["refused"] == 0, s
+    assert 0.0 < s["ms_per_alignment"] and 0.11 < s["mean_overlap"] <= 1.0, s
+    assert a[0]["eq11"]["translation_median_m"] < 0.5 * run["eq11"]["translation_median_m"], (a[0], run)
+    assert a[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (a[0], run)
 PYEOF
 
 # Same seed, same JSON figures (the wall-clock keys aside).
 "$SIM" run --scenario exp1 --duration 30 --imu fog --seed 3 --json "$tmp/r2.json" > /dev/null
-strip() { sed -E 's/"(wall_s|realtime_factor|ms_per_frame)":[^,}]*//g' "$1"; }
+strip() { sed -E 's/"(wall_s|realtime_factor|ms_per_frame|ms_per_alignment)":[^,}]*//g' "$1"; }
 [ "$(strip "$tmp/r.json")" = "$(strip "$tmp/r2.json")" ] || fail "same seed gave other figures"
 
 expect_error() {  # expect_error "message part" args...
@@ -52,6 +68,6 @@ expect_error "--imu must be" run --imu gyro
 expect_error "--duration must be" run --duration abc
 expect_error "record needs --out" record --scenario exp1 --duration 12
 expect_error "unknown command" walk
-expect_error "--configs takes imu-lo and imu-lo-vo, got 'imu-lo-aicp'" run --configs imu-lo-aicp
+expect_error "--configs takes imu-lo, imu-lo-vo, imu-lo-aicp and imu-lo-vo-aicp, got 'aicp'" run --configs aicp
 expect_error "--imu must be mems, fog" record --scenario exp1 --imu both --out "$tmp/d"
 echo "test_cli.sh: all checks passed"

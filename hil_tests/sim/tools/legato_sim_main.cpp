@@ -54,7 +54,7 @@ struct Options {
   int camera_width = 1024, camera_height = 1024;  // record; run's VO defaults to 512 x 512
   bool camera_size_given = false;
   double camera_rate = 10.0;
-  std::string configs = "imu-lo,imu-lo-vo";
+  std::string configs = "imu-lo,imu-lo-vo,imu-lo-aicp,imu-lo-vo-aicp";
   bool camera = true, lidar = true;
   std::string truth, estimate, camera_stream;
   double start_delay_s = 0.5;
@@ -109,7 +109,8 @@ int usage(const std::string& why) {
       "       legato-sim run --scenario S [--duration S] [--imu mems|fog|both] [--seed N]\n"
       "                      [--speed M_PER_S] [--config FILE] [--json FILE] [--out DIR]\n"
       "                      [--leg-errors all|none|LIST] [--no-vibration]\n"
-      "                      [--configs imu-lo,imu-lo-vo] [--camera-size WxH (512x512)]\n"
+      "                      [--configs imu-lo,imu-lo-vo,imu-lo-aicp,imu-lo-vo-aicp (all)]\n"
+      "                      [--camera-size WxH (512x512)]\n"
       "                      [--camera-rate HZ]\n"
       "       legato-sim record --scenario S --out DIR [--duration S] [--imu mems|fog]\n"
       "                      [--seed N] [--camera-size WxH] [--camera-rate HZ] [--no-camera]\n"
@@ -368,8 +369,9 @@ int main(int argc, char** argv) {
     for (std::size_t start = 0; start <= o.configs.size();) {
       const std::size_t end = std::min(o.configs.find(',', start), o.configs.size());
       const std::string c = o.configs.substr(start, end - start);
-      if (c != "imu-lo" && c != "imu-lo-vo")
-        return usage("--configs takes imu-lo and imu-lo-vo, got '" + c + "'");
+      if (!tools::is_known_config(c))
+        return usage("--configs takes imu-lo, imu-lo-vo, imu-lo-aicp and imu-lo-vo-aicp, got '" +
+                     c + "'");
       for (const auto& imu : imus) specs.push_back({imu, c});
       start = end + 1;
     }

@@ -22,8 +22,9 @@ constexpr PaperRow kTableII[] = {
     {"imu-lo-aicp", "fog", 0.89, 0.66, 0.35, 0.41, 0.42, 0.014},
     {"imu-lo-vo-aicp", "fog", 0.72, 0.56, 0.32, 0.30, 0.31, 0.014},
     {"imu-lo", "mems", 3.63, 0.97, 0.70, 0.53, 3.47, 0.119},
-    // Table II has no IMU-LO-VO row for the Microstrain: NaN prints as "—".
+    // Table II has no IMU-LO-VO or IMU-LO-AICP row for the Microstrain: NaN prints as "—".
     {"imu-lo-vo", "mems", kNoFigure, kNoFigure, kNoFigure, kNoFigure, kNoFigure, kNoFigure},
+    {"imu-lo-aicp", "mems", kNoFigure, kNoFigure, kNoFigure, kNoFigure, kNoFigure, kNoFigure},
     {"imu-lo-vo-aicp", "mems", 0.78, 0.58, 0.35, 0.31, 0.36, 0.016},
 };
 
@@ -35,11 +36,7 @@ const char* pretty_config(const std::string& c) {
   return c.c_str();
 }
 
-const char* pending_reason(const std::string& c) {
-  if (c == "imu-lo-vo") return "not run (--configs)";
-  if (c == "imu-lo-aicp") return "AICP producer not built yet (issue 8)";
-  return "AICP producer not built yet (issue 8)";
-}
+const char* pending_reason(const std::string&) { return "not run (--configs)"; }
 
 /// " (paper)" after our figure, or " (—)" where Table II has none.
 void print_paper(std::FILE* out, double v, int decimals) {
@@ -150,14 +147,32 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
   for (const auto& r : runs) {
     if (r.vo.frames == 0) continue;
     std::fprintf(out,
-                 "VO %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached "
+                 "VO %s %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached "
                  "(%llu of them gated by the Mahalanobis test), %ld refused by the estimator, %ld "
                  "still in flight at the end; %.0f inliers per frame, %.1f ms per frame; "
                  "corrections moved the published position by %.2f cm on average\n",
-                 r.imu.c_str(), r.vo.frames, r.vo.tracked, r.vo.failed, r.vo.windows, r.vo.attached,
+                 r.imu.c_str(), pretty_config(r.config), r.vo.frames, r.vo.tracked, r.vo.failed,
+                 r.vo.windows, r.vo.attached,
                  static_cast<unsigned long long>(r.counters.corrections_gated), r.vo.refused,
                  r.vo.pending, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
                  100.0 * r.correction_magnitude_m);
+  }
+  for (const auto& r : runs) {
+    const AicpRunStatistics& a = r.aicp;
+    if (a.sweeps == 0) continue;
+    std::fprintf(out,
+                 "AICP %s %s: %ld sweeps, %ld aligned (overlap %.2f mean, %.2f lowest aligned; "
+                 "%.1f iterations, %.0f ms per alignment), %ld became the reference, %ld forced "
+                 "reference updates, refused: %ld by eq. 7-9, %ld degenerate, %ld without "
+                 "matches, %ld too small; %ld attached, %ld refused by the estimator, %ld still "
+                 "in flight; the ICP moved the estimator's pose by %.2f cm on average; the "
+                 "estimator applied %llu corrections and gated %llu (VO and AICP together)\n",
+                 r.imu.c_str(), pretty_config(r.config), a.sweeps, a.aligned, a.mean_overlap,
+                 a.min_overlap_aligned, a.mean_iterations, a.ms_per_alignment, a.references,
+                 a.forced_updates, a.residual_high, a.degenerate, a.no_matches, a.too_few_points,
+                 a.attached, a.refused, a.pending, 100.0 * a.mean_correction_m,
+                 static_cast<unsigned long long>(r.counters.corrections_applied),
+                 static_cast<unsigned long long>(r.counters.corrections_gated));
   }
 }
 
@@ -193,12 +208,25 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"rotation_final_deg\":" << r.eq11.rotation_final_deg << "}"
         << ",\"dir\":\"" << run_dir_name(r) << "\""
         << ",\"correction_magnitude_m\":"
-        << (r.vo.attached > 0 ? std::to_string(r.correction_magnitude_m) : std::string("null"))
+        << (r.vo.attached + r.aicp.attached > 0 ? std::to_string(r.correction_magnitude_m)
+                                                : std::string("null"))
         << ",\"vo\":{\"frames\":" << r.vo.frames << ",\"tracked\":" << r.vo.tracked
         << ",\"failed\":" << r.vo.failed << ",\"windows\":" << r.vo.windows
         << ",\"attached\":" << r.vo.attached << ",\"refused\":" << r.vo.refused
         << ",\"pending\":" << r.vo.pending << ",\"mean_inliers\":" << r.vo.mean_inliers
         << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame << "}"
+        << ",\"aicp\":{\"sweeps\":" << r.aicp.sweeps << ",\"aligned\":" << r.aicp.aligned
+        << ",\"references\":" << r.aicp.references
+        << ",\"forced_updates\":" << r.aicp.forced_updates
+        << ",\"residual_high\":" << r.aicp.residual_high << ",\"degenerate\":" << r.aicp.degenerate
+        << ",\"no_matches\":" << r.aicp.no_matches
+        << ",\"too_few_points\":" << r.aicp.too_few_points << ",\"attached\":" << r.aicp.attached
+        << ",\"refused\":" << r.aicp.refused << ",\"pending\":" << r.aicp.pending
+        << ",\"mean_overlap\":" << r.aicp.mean_overlap
+        << ",\"min_overlap_aligned\":" << r.aicp.min_overlap_aligned
+        << ",\"mean_iterations\":" << r.aicp.mean_iterations
+        << ",\"ms_per_alignment\":" << r.aicp.ms_per_alignment
+        << ",\"mean_correction_m\":" << r.aicp.mean_correction_m << "}"
         << ",\"velocity_rms_m_per_s\":" << r.velocity_rms << ",\"wall_s\":" << r.wall_s
         << ",\"realtime_factor\":" << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0)
         << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated

@@ -11,6 +11,7 @@
 #include "legato/estimator/estimator.hpp"
 #include "legato/sim/camera_rig.hpp"
 #include "legato/sim/robot_simulator.hpp"
+#include "legato/sim/spinning_lidar.hpp"
 #include "legato/sim/world.hpp"
 #include "legato/vo/visual_odometry.hpp"
 
@@ -28,7 +29,9 @@ struct Run {
   RunResult result;
   std::unique_ptr<Estimator> est;
   std::unique_ptr<vo::VisualOdometry> vo;
-  std::deque<InFlight> in_flight;
+  std::unique_ptr<RunAicp> aicp;
+  std::deque<InFlight> in_flight;       // VO windows, in arrival order
+  std::deque<InFlight> aicp_in_flight;  // AICP poses, in arrival order
   std::uint32_t next_sequence = 1;
   double sum_v2 = 0.0;
   long running = 0;
@@ -51,7 +54,19 @@ Correction to_correction(const vo::VoMeasurement& m, std::uint32_t sequence) {
   return c;
 }
 
+/// A line scan, handed to the AICP runs once the online estimate covers its beams.
+struct PendingLine {
+  long ready_tick = 0;
+  aicp::LineScan line;
+};
+
 }  // namespace
+
+bool is_known_config(const std::string& c) {
+  return c == "imu-lo" || c == "imu-lo-vo" || c == "imu-lo-aicp" || c == "imu-lo-vo-aicp";
+}
+bool config_uses_vo(const std::string& c) { return c == "imu-lo-vo" || c == "imu-lo-vo-aicp"; }
+bool config_uses_aicp(const std::string& c) { return c == "imu-lo-aicp" || c == "imu-lo-vo-aicp"; }
 
 std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
                                      const std::vector<RunSpec>& specs, const RunOptions& o) {
@@ -61,8 +76,9 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
   // legs and the camera do not depend on the IMU profile, so every simulator has the same truth.
   std::vector<std::string> imus;
   for (const RunSpec& s : specs) {
-    if (s.config != "imu-lo" && s.config != "imu-lo-vo")
-      throw std::runtime_error("unknown configuration '" + s.config + "' (imu-lo, imu-lo-vo)");
+    if (!is_known_config(s.config))
+      throw std::runtime_error("unknown configuration '" + s.config +
+                               "' (imu-lo, imu-lo-vo, imu-lo-aicp, imu-lo-vo-aicp)");
     bool known = false;
     for (const std::string& i : imus) known = known || i == s.imu;
     if (!known) imus.push_back(s.imu);
@@ -87,6 +103,16 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
       sim::camera_spec_for_size(o.camera_width, o.camera_height, o.camera_rate_hz);
   std::unique_ptr<sim::StereoCamera> camera;
   sim::CameraFrame frame;
+  // The LIDAR: one for all AICP runs (its ranges depend only on the true motion).
+  sim::SpinningLidarSpec lidar_spec;
+  lidar_spec.spindle_rpm = scenario.lidar_rpm;
+  lidar_spec.seed = o.seed ^ 0x6c6964ULL;
+  aicp::LidarGeometry geometry;
+  geometry.beams = lidar_spec.beams;
+  geometry.fov_rad = lidar_spec.fov_rad;
+  geometry.t_base_spindle = lidar_spec.t_base_spindle;
+  std::unique_ptr<sim::SpinningLidar> lidar;
+  std::deque<PendingLine> lines;
 
   std::vector<Run> runs(specs.size());
   std::vector<std::size_t> sim_of(specs.size());
@@ -109,7 +135,11 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     r.result.config = specs[i].config;
     r.result.estimate.reserve(static_cast<std::size_t>(n / 10 + 1));
     r.result.truth.reserve(static_cast<std::size_t>(n / 10 + 1));
-    if (specs[i].config == "imu-lo-vo") {
+    if (config_uses_aicp(specs[i].config)) {
+      if (!lidar) lidar = std::make_unique<sim::SpinningLidar>(lidar_spec, world);
+      r.aicp = std::make_unique<RunAicp>(geometry, aicp::AicpParams{});
+    }
+    if (config_uses_vo(specs[i].config)) {
       if (!camera) camera = std::make_unique<sim::StereoCamera>(cam_spec, world);
       vo::VoParams vp;
       vp.depth_noise_k = cam_spec.depth_noise_k;
@@ -120,6 +150,16 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     }
   }
   const long latency_ticks = std::lround(o.vo_latency_s * o.rate_hz);
+  const long aicp_latency_ticks = std::lround(o.aicp_latency_s * o.rate_hz);
+  const long lidar_every = std::lround(o.rate_hz / lidar_spec.scan_rate_hz);
+  const sim::BaseMotion& motion = sims.front()->motion();
+  const sim::BasePoseAt true_pose_at = [&motion](double t, Mat3& R, Vec3& p) {
+    const sim::BasePose bp = motion.pose(t);
+    R = bp.rotation;
+    p = bp.position;
+  };
+  sim::LidarScan scan;
+  std::vector<const aicp::LineScan*> ready_lines;
   long next_frame = 0;
   auto frame_tick = [&](long i) {
     return std::lround(static_cast<double>(i) * o.rate_hz / o.camera_rate_hz);
@@ -138,24 +178,48 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
       sim::render_at_sample(*camera, *sims.front(), cfg.robot, truth_sample.truth,
                             sims.front()->time_s(), frame);
     }
+    // A line scan starts every 25 ms; it reaches the AICP runs when its last beam is in the past.
+    while (!lines.empty() && lines.front().ready_tick < k) lines.pop_front();
+    if (lidar && k % lidar_every == 0) {
+      lidar->scan(static_cast<double>(k) / o.rate_hz, sim_specs.front().start_time_ns, true_pose_at,
+                  scan);
+      lines.push_back({k + lidar_every,
+                       aicp::LineScan{scan.start_time_ns, scan.beam_period_ns,
+                                      scan.spindle_angle_start, scan.spindle_rate, scan.ranges}});
+    }
+    ready_lines.clear();
+    for (const PendingLine& pl : lines)
+      if (pl.ready_tick == k) ready_lines.push_back(&pl.line);
     for (std::size_t i = 0; i < runs.size(); ++i) {
       Run& r = runs[i];
       const sim::SimSample& smp = *samples[sim_of[i]];
       r.previous = r.published;
       r.est->tick(smp.imu, smp.joints, [&](const BaseStateEstimate& e) { r.published = e; });
       // Corrections that arrive by now reach the estimator after this tick.
-      while (!r.in_flight.empty() && r.in_flight.front().attach_tick <= k) {
-        const AttachResult a = r.est->attach_correction(r.in_flight.front().correction);
-        r.in_flight.pop_front();
-        if (a == AttachResult::kAttached) {
-          ++r.result.vo.attached;
-          r.measure_ticks = 3;
-          r.jump = 0.0;
-        } else {
-          ++r.result.vo.refused;
+      auto deliver = [&](std::deque<InFlight>& queue, long& attached, long& refused) {
+        while (!queue.empty() && queue.front().attach_tick <= k) {
+          const AttachResult a = r.est->attach_correction(queue.front().correction);
+          queue.pop_front();
+          if (a == AttachResult::kAttached) {
+            ++attached;
+            r.measure_ticks = 3;
+            r.jump = 0.0;
+          } else {
+            ++refused;
+          }
+        }
+      };
+      deliver(r.in_flight, r.result.vo.attached, r.result.vo.refused);
+      deliver(r.aicp_in_flight, r.result.aicp.attached, r.result.aicp.refused);
+      if (r.published.status != EstimatorStatus::kRunning) continue;
+      if (r.aicp) {
+        // The state stream as the perception computer receives it; the lines it covers.
+        r.aicp->record_state(r.published);
+        for (const aicp::LineScan* line : ready_lines) {
+          if (std::optional<Correction> c = r.aicp->add_line(*line))
+            r.aicp_in_flight.push_back({k + aicp_latency_ticks, *c});
         }
       }
-      if (r.published.status != EstimatorStatus::kRunning) continue;
       any_running = true;
       if (r.measure_ticks > 0 && r.previous.status == EstimatorStatus::kRunning) {
         // How far the published position moved beyond what the previous one predicts.
@@ -234,6 +298,13 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     r.wall_s = wall;
     r.correction_magnitude_m = run.jumps > 0 ? run.sum_jumps / static_cast<double>(run.jumps) : 0.0;
     r.vo.pending = static_cast<long>(run.in_flight.size());
+    if (run.aicp) {
+      const long attached = r.aicp.attached, refused = r.aicp.refused;
+      r.aicp = run.aicp->statistics();
+      r.aicp.attached = attached;
+      r.aicp.refused = refused;
+      r.aicp.pending = static_cast<long>(run.aicp_in_flight.size());
+    }
     if (r.vo.frames > 0) r.vo.vo_ms_per_frame = 1e3 * run.vo_s / static_cast<double>(r.vo.frames);
     if (r.vo.tracked > 0) r.vo.mean_inliers = run.inliers / static_cast<double>(r.vo.tracked);
     out.push_back(std::move(r));

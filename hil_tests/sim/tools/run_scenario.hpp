@@ -5,7 +5,10 @@
 // Fig. 6, right), beside the ground truth. With VO, the simulated stereo head is rendered and run
 // through legato's VO (perception_link/vo) with the online estimate at each capture as its prior
 // (the state stream); each window reaches the estimator at capture + 125 ms + 42 ms (Table I:
-// the stereo's latency and the VO's integration latency), never at its capture time.
+// the stereo's latency and the VO's integration latency), never at its capture time. With AICP,
+// the spinning LIDAR's line scans are accumulated with the online estimate and aligned by AICP
+// (tools/run_aicp.hpp); an aligned sweep reaches the estimator at its end + 10 ms + 600 ms (Table
+// I: the LIDAR's latency and AICP's integration latency).
 #include <string>
 #include <vector>
 
@@ -15,6 +18,7 @@
 #include "legato/eval/trajectory_errors.hpp"
 #include "legato/sim/leg_errors.hpp"
 #include "legato/sim/scenarios.hpp"
+#include "run_aicp.hpp"
 
 namespace legato::tools {
 
@@ -28,10 +32,12 @@ struct RunOptions {
   int camera_width = 512;
   int camera_height = 512;
   double camera_rate_hz = 10.0;
-  double vo_latency_s = 0.125 + 0.042;  // capture to the estimator (Table I)
+  double vo_latency_s = 0.125 + 0.042;    // capture to the estimator (Table I)
+  double aicp_latency_s = 0.010 + 0.600;  // end of a sweep to the estimator (Table I)
 };
 
-/// One run: an IMU ("mems" or "fog") and a sensor configuration ("imu-lo" or "imu-lo-vo").
+/// One run: an IMU ("mems" or "fog") and a sensor configuration ("imu-lo", "imu-lo-vo",
+/// "imu-lo-aicp" or "imu-lo-vo-aicp").
 struct RunSpec {
   std::string imu;
   std::string config = "imu-lo";
@@ -62,6 +68,7 @@ struct RunResult {
   double velocity_rms = 0.0;    // m/s, base frame
   EstimatorCounters counters;
   VoRunStatistics vo;
+  AicpRunStatistics aicp;
   /// Mean distance by which the applied corrections moved the published position (m per
   /// correction, from the tick before the correction reached the estimator to when its
   /// re-filtering reached the head); 0 without corrections.
@@ -69,7 +76,12 @@ struct RunResult {
   std::vector<eval::PosePoint> estimate, truth;  // 100 Hz
 };
 
-/// Runs `scenario` once per spec, all in one pass (one simulator per IMU, one camera).
+/// The configurations a RunSpec may name.
+bool is_known_config(const std::string& config);
+bool config_uses_vo(const std::string& config);
+bool config_uses_aicp(const std::string& config);
+
+/// Runs `scenario` once per spec, all in one pass (one simulator per IMU, one camera, one LIDAR).
 std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
                                      const std::vector<RunSpec>& specs, const RunOptions& options);
 

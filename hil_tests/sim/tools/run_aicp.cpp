@@ -1,0 +1,105 @@
+#include "run_aicp.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+namespace legato::tools {
+
+RunAicp::RunAicp(const aicp::LidarGeometry& geometry, const aicp::AicpParams& params)
+    : accumulator_(geometry, params), registrar_(geometry, params) {}
+
+void RunAicp::record_state(const BaseStateEstimate& e) {
+  poses_.push_back({e.time_ns, e.orientation, e.position});
+  // A line spans 18.75 ms and is added one scan period (25 ms) after it starts.
+  while (poses_.size() > 200) poses_.pop_front();
+}
+
+bool RunAicp::pose_at(std::int64_t t_ns, Mat3& R_w_b, Vec3& p_w_b) const {
+  if (poses_.empty() || t_ns < poses_.front().t_ns || t_ns > poses_.back().t_ns) return false;
+  // The first state at or after t, and the one before it (the states are 1 ms apart).
+  std::size_t j = poses_.size() - 1;
+  while (j > 0 && poses_[j - 1].t_ns >= t_ns) --j;
+  if (j == 0 || poses_[j].t_ns == t_ns) {
+    R_w_b = poses_[j].q.toRotationMatrix();
+    p_w_b = poses_[j].p;
+    return true;
+  }
+  const Pose& a = poses_[j - 1];
+  const Pose& b = poses_[j];
+  const double f = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
+  R_w_b = a.q.slerp(f, b.q).toRotationMatrix();
+  p_w_b = a.p + f * (b.p - a.p);
+  return true;
+}
+
+std::optional<Correction> RunAicp::add_line(const aicp::LineScan& line) {
+  ++stats_.lines;
+  std::string why;
+  const aicp::PoseLookup lookup = [this](std::int64_t t, Mat3& R, Vec3& p) {
+    return pose_at(t, R, p);
+  };
+  const aicp::LineResult lr = accumulator_.add(line, lookup, why);
+  if (lr == aicp::LineResult::kNoPose) ++stats_.lines_without_pose;
+  if (lr != aicp::LineResult::kCompleted) return std::nullopt;
+  ++stats_.sweeps;
+  const aicp::Reading reading = accumulator_.take();
+  const auto t0 = std::chrono::steady_clock::now();
+  const aicp::AicpResult res = registrar_.process(reading);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (res.reference_updated) ++stats_.forced_updates;
+  switch (res.outcome) {
+    case aicp::AicpOutcome::kReferenceSet:
+    case aicp::AicpOutcome::kReferenceReset:
+      ++stats_.references;
+      return std::nullopt;
+    case aicp::AicpOutcome::kTooFewPoints:
+    case aicp::AicpOutcome::kInvalidInput:
+      ++stats_.too_few_points;
+      return std::nullopt;
+    default:
+      break;
+  }
+  ++tried_;
+  sum_overlap_ += res.overlap;
+  sum_iterations_ += res.iterations;
+  sum_s_ += s;
+  switch (res.outcome) {
+    case aicp::AicpOutcome::kResidualTooHigh:
+      ++stats_.residual_high;
+      return std::nullopt;
+    case aicp::AicpOutcome::kDegenerate:
+      ++stats_.degenerate;
+      return std::nullopt;
+    case aicp::AicpOutcome::kNoMatches:
+      ++stats_.no_matches;
+      return std::nullopt;
+    default:
+      break;
+  }
+  ++stats_.aligned;
+  stats_.min_overlap_aligned = std::min(stats_.min_overlap_aligned, res.overlap);
+  sum_correction_ += (res.p_w_b - reading.p_w_b).norm();
+  Correction c;
+  c.source = CorrectionSource::kAicp;
+  c.sequence = next_sequence_++;
+  c.t_end_ns = res.capture_ns;
+  c.translation = res.p_w_b;
+  c.rotation = Quat(res.R_w_b).normalized();
+  c.covariance = res.covariance;
+  return c;
+}
+
+AicpRunStatistics RunAicp::statistics() const {
+  AicpRunStatistics s = stats_;
+  if (tried_ > 0) {
+    s.mean_overlap = sum_overlap_ / static_cast<double>(tried_);
+    s.mean_iterations = sum_iterations_ / static_cast<double>(tried_);
+    s.ms_per_alignment = 1e3 * sum_s_ / static_cast<double>(tried_);
+  }
+  if (s.aligned > 0) s.mean_correction_m = sum_correction_ / static_cast<double>(s.aligned);
+  if (s.aligned == 0) s.min_overlap_aligned = 0.0;
+  return s;
+}
+
+}  // namespace legato::tools

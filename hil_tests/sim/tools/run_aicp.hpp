@@ -1,0 +1,67 @@
+#pragma once
+// AICP in a legato-sim run (IMU-LO-AICP, IMU-LO-VO-AICP): the spinning LIDAR's line scans are
+// accumulated over a spindle half-revolution with the run's own online estimate (what the state
+// stream would carry to the perception computer), aligned by AICP (perception_link/aicp), and an
+// aligned sweep becomes an AICP correction: the base pose in the estimator's world at the end of
+// the sweep, with its covariance (paper §V-C).
+#include <cstdint>
+#include <deque>
+#include <optional>
+
+#include "legato/aicp/aicp_registrar.hpp"
+#include "legato/aicp/scan_accumulator.hpp"
+#include "legato/estimator/correction.hpp"
+#include "legato/estimator/estimator.hpp"
+
+namespace legato::tools {
+
+struct AicpRunStatistics {
+  long lines = 0;
+  long sweeps = 0;          // half-revolutions accumulated
+  long aligned = 0;         // passed eq. 7-9 and the alignability test: sent
+  long references = 0;      // became the reference (the first, or after a reset)
+  long residual_high = 0;   // eq. 7-9 failed
+  long degenerate = 0;      // not alignable
+  long no_matches = 0;      // too few reading points near the reference
+  long too_few_points = 0;  // empty or tiny after filtering
+  long forced_updates = 0;  // overlap below 11 %: the reference became the last aligned sweep
+  long lines_without_pose = 0;
+  long attached = 0;          // accepted by the estimator
+  long refused = 0;           // refused by the estimator
+  long pending = 0;           // on their way when the run ended
+  double mean_overlap = 0.0;  // of the alignments tried
+  double min_overlap_aligned = 1.0;
+  double mean_iterations = 0.0;
+  double ms_per_alignment = 0.0;   // wall clock, this machine
+  double mean_correction_m = 0.0;  // |t| of the ICP's correction of the estimator's pose
+};
+
+class RunAicp {
+ public:
+  RunAicp(const aicp::LidarGeometry& geometry, const aicp::AicpParams& params);
+
+  /// The published state of a running tick: the pose the lines are placed with.
+  void record_state(const BaseStateEstimate& e);
+  /// A line scan the recorded states cover; the correction when it completes a sweep that aligns.
+  std::optional<Correction> add_line(const aicp::LineScan& line);
+  /// Statistics so far (means finalised).
+  [[nodiscard]] AicpRunStatistics statistics() const;
+
+ private:
+  bool pose_at(std::int64_t t_ns, Mat3& R_w_b, Vec3& p_w_b) const;
+
+  struct Pose {
+    std::int64_t t_ns;
+    Quat q;
+    Vec3 p;
+  };
+  std::deque<Pose> poses_;  // the last ~0.2 s of published states
+  aicp::ScanAccumulator accumulator_;
+  aicp::AicpRegistrar registrar_;
+  AicpRunStatistics stats_;
+  double sum_overlap_ = 0.0, sum_iterations_ = 0.0, sum_s_ = 0.0, sum_correction_ = 0.0;
+  long tried_ = 0;
+  std::uint32_t next_sequence_ = 1;
+};
+
+}  // namespace legato::tools
