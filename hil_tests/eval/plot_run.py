@@ -4,7 +4,8 @@
 Usage: python3 hil_tests/eval/plot_run.py OUT_DIR
 Inputs (written by legato-sim):
   OUT_DIR/results.json            {"scenario": ..., "runs": [{"imu": "mems"|"fog",
-                                   "config": "imu-lo"|"imu-lo-vo" (default imu-lo),
+                                   "config": "imu-lo"|"imu-lo-vo"|"imu-lo-aicp"|
+                                             "imu-lo-vo-aicp" (default imu-lo),
                                    "dir": run folder (default: the imu),
                                    "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]}
   OUT_DIR/<dir>/estimate.tum      TUM rows "t x y z qx qy qz qw" (s, m, world<-base)
@@ -35,10 +36,13 @@ except ImportError as e:
 PROG, MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6), 110
 COLOURS = {"mems": "tab:red", "fog": "tab:blue"}
 LABELS = {"mems": "MEMS", "fog": "FOG"}
-CONFIGS = {"imu-lo": ("IMU-LO", "-"), "imu-lo-vo": ("IMU-LO-VO", "--")}  # label, line style
+CONFIGS = {"imu-lo": ("IMU-LO", "-"), "imu-lo-vo": ("IMU-LO-VO", "--"),  # label, line style
+           "imu-lo-aicp": ("IMU-LO-AICP", ":"), "imu-lo-vo-aicp": ("IMU-LO-VO-AICP", "-.")}
 PAPER_DDT = [("fog", "paper IMU-LO KVH 1775 FOG", 3.27),
              ("mems", "paper IMU-LO Microstrain MEMS", 3.63),
-             ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67)]
+             ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67),
+             ("fog", "paper IMU-LO-VO-AICP KVH 1775 FOG", 0.72),
+             ("mems", "paper IMU-LO-VO-AICP Microstrain MEMS", 0.78)]
 
 
 class InputError(Exception):
