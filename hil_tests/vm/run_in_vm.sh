@@ -16,6 +16,11 @@
 #   --run-dir RDIR       where the run's state and log go, inside DIR (default DIR/hil_vm)
 #   --log FILE           console log (default RDIR/console-<kernel>.log)
 #   --accel auto|kvm|tcg auto: KVM when /dev/kvm is a hardware KVM, else TCG (default; env HIL_VM_ACCEL)
+#   --icount SPEC|off    under TCG, qemu's -icount SPEC (default shift=1,sleep=off; env
+#                        HIL_VM_ICOUNT): guest time follows the instructions it executes (2 ns
+#                        each, a 500 MIPS CPU) and skips its idle waits, so the host's load slows
+#                        the run down but never makes the guest late. "off": guest time is the
+#                        host's, and a loaded host starves the guest's real-time threads.
 #   --mem MB             guest memory (default 512)
 #   --ncan N             number of vcan interfaces (default 5)
 #   --image vmlinux|bzimage  boot the uncompressed ELF (default, if extracted) or the bzImage
@@ -33,7 +38,7 @@ die() { echo "run_in_vm.sh: error: $*" >&2; exit 125; }
 usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0" >&2; exit 125; }
 
 KERNEL=generic SHARE="" RUNDIR="" TIMEOUT=1800 LOG="" ACCEL="${HIL_VM_ACCEL:-auto}" MEM=512 NCAN=5
-IMAGE=vmlinux APPEND="" VERBOSE=0 DEBUG=0
+IMAGE=vmlinux APPEND="" VERBOSE=0 DEBUG=0 ICOUNT="${HIL_VM_ICOUNT:-shift=1,sleep=off}"
 ENVS=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -44,6 +49,7 @@ while [ $# -gt 0 ]; do
     --log)     LOG="${2:?--log needs a value}"; shift 2 ;;
     --accel)   ACCEL="${2:?--accel needs a value}"; shift 2 ;;
     --mem)     MEM="${2:?--mem needs a value}"; shift 2 ;;
+    --icount)  ICOUNT="${2:?--icount needs a value}"; shift 2 ;;
     --ncan)    NCAN="${2:?--ncan needs a value}"; shift 2 ;;
     --image)   IMAGE="${2:?--image needs a value}"; shift 2 ;;
     --env)     ENVS+=("${2:?--env needs NAME=VALUE}"); shift 2 ;;
@@ -61,6 +67,7 @@ case "$ACCEL" in auto|kvm|tcg) ;; *) die "--accel must be auto, kvm or tcg" ;; e
 case "$IMAGE" in vmlinux|bzimage) ;; *) die "--image must be vmlinux or bzimage" ;; esac
 [[ "$TIMEOUT" =~ ^[0-9]+$ ]] && [ "$TIMEOUT" -gt 0 ] || die "--timeout must be a positive number of seconds"
 [[ "$MEM" =~ ^[0-9]+$ ]] || die "--mem must be a number of MiB"
+[[ "$ICOUNT" =~ ^[a-z0-9=,]+$ ]] || die "--icount must be a qemu -icount spec (e.g. shift=1,sleep=off) or off"
 [[ "$NCAN" =~ ^[0-9]+$ ]] || die "--ncan must be a number"
 for e in "${ENVS[@]}"; do [[ "$e" =~ ^[A-Za-z_][A-Za-z0-9_]*= ]] || die "--env expects NAME=VALUE, not '$e'"; done
 
@@ -118,6 +125,11 @@ case "$ACCEL" in
         kvm_usable || echo "run_in_vm.sh: warning: /dev/kvm is not kvm_intel/kvm_amd (kvm-pvm?); Debian's kernel may not boot" >&2 ;;
 esac
 if [ "$ACCEL" = kvm ]; then ACCEL_ARGS=(-accel kvm -cpu host); else ACCEL_ARGS=(-accel tcg -cpu max); fi
+# Under TCG the guest's clock is the host's by default: when the host is loaded (a shared CI
+# machine), qemu's thread is descheduled for tens of ms and the guest's 1 kHz threads see it as
+# their own lateness (CI: the player up to 52 ms late, IMU outages of seconds). With -icount
+# the guest's clock is its instruction count, as on a CPU of fixed speed.
+if [ "$ACCEL" = tcg ] && [ "$ICOUNT" != off ]; then ACCEL_ARGS+=(-icount "$ICOUNT"); fi
 # passthrough keeps ownership and modes as the guest sets them but needs root; a normal user
 # gets "none" (the guest then reads only what that user may read, and files it creates are
 # owned by that user).
