@@ -8,7 +8,7 @@ OUT ?= out/demo
 # Debian's interpreter, where setup.sh installs matplotlib (a pyenv python3 on PATH may lack it).
 PYTHON ?= /usr/bin/python3
 
-.PHONY: all setup build demo test test-release test-asan test-aarch64 test-fuzz test-hil lint format bench clean
+.PHONY: all setup build demo test test-release test-asan test-aarch64 test-fuzz test-hil test-hil-lint lint format bench clean
 
 all: build
 
@@ -30,7 +30,7 @@ demo: setup build-release
 	$(PYTHON) hil_tests/eval/plot_run.py $(OUT)
 	@echo "make demo: report in $(OUT)/report.md"
 
-test: setup test-release test-asan test-aarch64 test-fuzz test-hil lint
+test: setup test-release test-asan test-aarch64 test-fuzz test-hil-lint
 	@echo "make test: release, asan, aarch64, fuzz, hil + net (generic + PREEMPT_RT kernels) and lint all passed"
 
 test-release: build-release
@@ -46,25 +46,24 @@ test-aarch64: build-aarch64
 test-fuzz: setup
 	bash scripts/fuzz_wire.sh
 
-# Hardware-in-the-loop: the tests labelled hil (CAN) and net (the perception link over netem)
-# inside a qemu VM that boots Debian's kernel with
-# vcan (this host's kernel has no CAN), once with the generic and once with the PREEMPT_RT kernel.
-# The whole checkout is shared (not only the build): the guest mounts tmpfs on /tmp and /root,
-# which would hide the test scripts of a checkout that lives there.
-# The PREEMPT_RT run leaves out the two protocol tests whose outcome the kernel cannot change
-# (CANopen decoding, can-utils interop) and the VO one (legato-perception over the link: its
-# outcome rests on the estimator and the link, tested on both kernels by hil_rig_estimate and
-# the net tests); they run on the generic kernel. For CI's time budget.
-HIL_KERNELS ?= generic rt
-HIL_RT_EXCLUDE ?= hil_rig_canopen|hil_rig_can_utils|hil_rig_vo
+# Hardware-in-the-loop: the tests labelled hil and net inside a qemu VM with vcan, on the generic
+# and the PREEMPT_RT kernel (scripts/test_hil.sh says which run where).
+export HIL_KERNELS HIL_RT_EXCLUDE
 test-hil: build-release
-	for k in $(HIL_KERNELS); do \
-	  if [ $$k = rt ]; then ex='$(HIL_RT_EXCLUDE)'; else ex='^$$'; fi; \
-	  hil_tests/vm/run_in_vm.sh --kernel $$k --share $(CURDIR) \
-	    --run-dir $(CURDIR)/build/release/hil_vm --timeout 1500 -- \
-	    ctest --test-dir build/release -L 'hil|net' -E "$$ex" --output-on-failure \
-	    --no-tests=error || exit 1; \
-	done
+	bash scripts/test_hil.sh
+
+# make test's last step: the HIL VM (qemu runs one vCPU) and clang-tidy (two at a time) at once.
+# Under TCG the guest's clock counts instructions (run_in_vm.sh --icount), so the
+# load lint puts on the host slows the VM down without making it late. lint's output is shown
+# when both are done.
+test-hil-lint: build-release
+	@mkdir -p build/release; \
+	bash scripts/lint.sh >build/release/lint.log 2>&1 & lint_pid=$$!; \
+	hil=0; bash scripts/test_hil.sh || hil=$$?; \
+	lint=0; wait $$lint_pid || lint=$$?; \
+	echo "--- lint (ran beside the HIL VM) ---"; cat build/release/lint.log; \
+	[ $$hil = 0 ] || { echo "make test-hil-lint: the HIL tests failed" >&2; exit 1; }; \
+	[ $$lint = 0 ] || { echo "make test-hil-lint: lint failed" >&2; exit 1; }
 
 # Formatting and static analysis of the project's own sources.
 lint: build-release

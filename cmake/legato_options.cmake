@@ -19,6 +19,13 @@ if(LEGATO_SANITIZE)
   target_link_options(legato_options INTERFACE -fsanitize=${LEGATO_SANITIZE})
 endif()
 
+# legato_unit_tests: every executable a test labelled unit runs, and nothing else. The asan and
+# aarch64 presets build only this target (their test presets run only the unit label), which
+# keeps the perception tools, the simulator's programs and the benchmarks out of those builds.
+if(NOT TARGET legato_unit_tests)
+  add_custom_target(legato_unit_tests)
+endif()
+
 # legato_add_test(NAME name SOURCES ... LIBS ... LABELS ...)
 function(legato_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -31,4 +38,7 @@ function(legato_add_test)
     set(T_TIMEOUT 600)
   endif()
   set_tests_properties(${T_NAME} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+  if("unit" IN_LIST T_LABELS)
+    add_dependencies(legato_unit_tests ${T_NAME})
+  endif()
 endfunction()

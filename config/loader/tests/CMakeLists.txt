@@ -21,6 +21,7 @@ function(legato_config_check_test name file expected_exit expected_output)
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES LABELS unit TIMEOUT 60)
 endfunction()
+add_dependencies(legato_unit_tests legato-config-check)
 
 legato_config_check_test(config_check_cli_hyq config/hyq.yaml 0
   "config/hyq.yaml: ok \\(4 legs, 12 joints\\)")

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Hardware-in-the-loop: the tests labelled hil (CAN) and net (the perception link over netem)
+# inside a qemu VM that boots Debian's kernel with vcan (this host's kernel has no CAN), once with
+# the generic and once with the PREEMPT_RT kernel (HIL_KERNELS). Expects build/release built.
+#
+# The whole checkout is shared (not only the build): the guest mounts tmpfs on /tmp and /root,
+# which would hide the test scripts of a checkout that lives there.
+# The PREEMPT_RT run leaves out the two protocol tests whose outcome the kernel cannot change
+# (CANopen decoding, can-utils interop) and the VO one (legato-perception over the link: its
+# outcome rests on the estimator and the link, tested on both kernels by hil_rig_estimate and
+# the net tests); they run on the generic kernel. For CI's time budget.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kernels="${HIL_KERNELS:-generic rt}"
+rt_exclude="${HIL_RT_EXCLUDE:-hil_rig_canopen|hil_rig_can_utils|hil_rig_vo}"
+for k in $kernels; do
+  if [ "$k" = rt ]; then ex="$rt_exclude"; else ex='^$'; fi
+  hil_tests/vm/run_in_vm.sh --kernel "$k" --share "$PWD" \
+    --run-dir "$PWD/build/release/hil_vm" --timeout 2400 -- \
+    ctest --test-dir build/release -L 'hil|net' -E "$ex" --output-on-failure --no-tests=error
+done
