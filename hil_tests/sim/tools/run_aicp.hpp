@@ -24,7 +24,8 @@ struct AicpRunStatistics {
   long degenerate = 0;      // not alignable
   long no_matches = 0;      // too few reading points near the reference
   long too_few_points = 0;  // empty or tiny after filtering
-  long forced_updates = 0;  // overlap below 11 %: the reference became the last aligned sweep
+  long forced_updates = 0;  // the reference became the last aligned sweep (overlap below 11 %,
+                            // or eq. 7-9 refused the sweep against the old reference)
   long lines_without_pose = 0;
   long attached = 0;          // accepted by the estimator
   long refused = 0;           // refused by the estimator

@@ -162,8 +162,8 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
     if (a.sweeps == 0) continue;
     std::fprintf(out,
                  "AICP %s %s: %ld sweeps, %ld aligned (overlap %.2f mean, %.2f lowest aligned; "
-                 "%.1f iterations, %.0f ms per alignment), %ld became the reference, %ld forced "
-                 "reference updates, refused: %ld by eq. 7-9, %ld degenerate, %ld without "
+                 "%.1f iterations, %.0f ms per alignment), %ld became the reference, %ld updates "
+                 "to the last aligned sweep, refused: %ld by eq. 7-9, %ld degenerate, %ld without "
                  "matches, %ld too small; %ld attached, %ld refused by the estimator, %ld still "
                  "in flight; the ICP moved the estimator's pose by %.2f cm on average; the "
                  "estimator applied %llu corrections and gated %llu (VO and AICP together)\n",

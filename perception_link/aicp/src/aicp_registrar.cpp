@@ -83,6 +83,52 @@ Mat3 skew(const Vec3& v) {
 
 }  // namespace
 
+bool AicpRegistrar::promote_last_aligned() {
+  if (!last_aligned_) return false;
+  std::unique_ptr<Reference> promoted = make_reference(
+      last_aligned_->id, last_aligned_->R_w_b, last_aligned_->p_w_b, *last_aligned_->points);
+  last_aligned_.reset();
+  if (!promoted) return false;
+  reference_ = std::move(promoted);
+  return true;
+}
+
+AicpOutcome AicpRegistrar::align(const Points& points, AicpResult& res, IcpResult& icp) const {
+  res.reference_id = reference_->id;
+  res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
+  icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_);
+  res.iterations = icp.iterations;
+  res.kept = icp.kept;
+  res.matched_fraction = static_cast<double>(icp.matches) / static_cast<double>(points.size());
+  if (icp.kept < 6 || icp.matches < params_.min_points / 4) {
+    return AicpOutcome::kNoMatches;
+  }
+  // Success tests, eq. 7-9.
+  double sum = 0.0;
+  for (double r : icp.kept_residuals) sum += r;
+  res.residual_mean_m = sum / static_cast<double>(icp.kept_residuals.size());
+  res.residual_q50_m = quantile(icp.kept_residuals, 0.5);
+  // Eq. 9's quantile at the overlap as the outlier filter uses it, clamp(Omega, 0.25, 0.70): at
+  // an overlap near 1 the plain Omega-quantile is the largest residual of all, which any real
+  // cloud (a moved chair, a person) fails.
+  res.residual_q_overlap_m = quantile(icp.all_residuals, res.keep_ratio);
+  res.R_correction = icp.R;
+  res.t_correction = icp.t;
+  // Alignability: the weakest direction of the matched normals' information.
+  const Matrix6 H = icp.information / static_cast<double>(icp.kept);
+  res.constraint_translation = weakest_share(H.bottomRightCorner<3, 3>());
+  res.constraint_rotation = weakest_share(H.topLeftCorner<3, 3>());
+  if (!(res.residual_mean_m < params_.alpha_m && res.residual_q50_m < params_.alpha_m &&
+        res.residual_q_overlap_m < params_.alpha_m)) {
+    return AicpOutcome::kResidualTooHigh;
+  }
+  if (res.constraint_translation < params_.min_constraint ||
+      res.constraint_rotation < params_.min_constraint) {
+    return AicpOutcome::kDegenerate;
+  }
+  return AicpOutcome::kAligned;
+}
+
 AicpResult AicpRegistrar::process(const Reading& reading) {
   AicpResult res;
   res.capture_ns = reading.end_ns;
@@ -123,49 +169,20 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   res.overlap = omega();
   if (res.overlap < params_.reference_update_overlap) {
     // Forced reference update: the latest successfully aligned cloud (paper §V-C).
-    std::unique_ptr<Reference> promoted;
-    if (last_aligned_)
-      promoted = make_reference(last_aligned_->id, last_aligned_->R_w_b, last_aligned_->p_w_b,
-                                *last_aligned_->points);
-    last_aligned_.reset();
-    if (!promoted) return become_reference(AicpOutcome::kReferenceReset);
-    reference_ = std::move(promoted);
+    if (!promote_last_aligned()) return become_reference(AicpOutcome::kReferenceReset);
     res.reference_updated = true;
     res.overlap = omega();
   }
-  res.reference_id = reference_->id;
-  res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
-  const IcpResult icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_);
-  res.iterations = icp.iterations;
-  res.kept = icp.kept;
-  res.matched_fraction = static_cast<double>(icp.matches) / static_cast<double>(points.size());
-  if (icp.kept < 6 || icp.matches < params_.min_points / 4) {
-    res.outcome = AicpOutcome::kNoMatches;
-    return res;
+  IcpResult icp;
+  AicpOutcome outcome = align(points, res, icp);
+  if (outcome == AicpOutcome::kResidualTooHigh && params_.reference_update_on_refusal &&
+      promote_last_aligned()) {
+    res.reference_updated = true;
+    res.overlap = omega();
+    outcome = align(points, res, icp);
   }
-  // Success tests, eq. 7-9.
-  double sum = 0.0;
-  for (double r : icp.kept_residuals) sum += r;
-  res.residual_mean_m = sum / static_cast<double>(icp.kept_residuals.size());
-  res.residual_q50_m = quantile(icp.kept_residuals, 0.5);
-  // Eq. 9's quantile at the overlap as the outlier filter uses it, clamp(Omega, 0.25, 0.70): at
-  // an overlap near 1 the plain Omega-quantile is the largest residual of all, which any real
-  // cloud (a moved chair, a person) fails.
-  res.residual_q_overlap_m = quantile(icp.all_residuals, res.keep_ratio);
-  res.R_correction = icp.R;
-  res.t_correction = icp.t;
-  // Alignability: the weakest direction of the matched normals' information.
-  const Matrix6 H = icp.information / static_cast<double>(icp.kept);
-  res.constraint_translation = weakest_share(H.bottomRightCorner<3, 3>());
-  res.constraint_rotation = weakest_share(H.topLeftCorner<3, 3>());
-  if (!(res.residual_mean_m < params_.alpha_m && res.residual_q50_m < params_.alpha_m &&
-        res.residual_q_overlap_m < params_.alpha_m)) {
-    res.outcome = AicpOutcome::kResidualTooHigh;
-    return res;
-  }
-  if (res.constraint_translation < params_.min_constraint ||
-      res.constraint_rotation < params_.min_constraint) {
-    res.outcome = AicpOutcome::kDegenerate;
+  if (outcome != AicpOutcome::kAligned) {
+    res.outcome = outcome;
     return res;
   }
   // The corrected base pose and its covariance.

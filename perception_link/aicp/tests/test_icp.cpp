@@ -160,6 +160,59 @@ TEST(AicpRegistrar, ForcedReferenceUpdateTakesTheLatestAlignedCloud) {
   EXPECT_NE(back.outcome, AicpOutcome::kAligned);
 }
 
+/// Boards 0.15 m in front of walls or above the floor: things that appear in a room after its
+/// reference was taken (matched to the wall behind them, 15 cm off).
+void add_boards(Points& scene, bool long_walls, bool short_walls_and_platform, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  if (long_walls) {
+    test::sample_plane(scene, {-2, -2.85, 0.2}, {8, 0, 0}, {0, 0, 2.5}, 0.06, kNoise, rng);
+    test::sample_plane(scene, {-2, 2.85, 0.2}, {8, 0, 0}, {0, 0, 2.5}, 0.06, kNoise, rng);
+  }
+  if (short_walls_and_platform) {
+    test::sample_plane(scene, {-1.85, -3, 0.2}, {0, 6, 0}, {0, 0, 2.5}, 0.06, kNoise, rng);
+    test::sample_plane(scene, {5.85, -3, 0.2}, {0, 6, 0}, {0, 0, 2.5}, 0.06, kNoise, rng);
+    test::sample_plane(scene, {-2, -3, 0.15}, {4, 0, 0}, {0, 6, 0}, 0.06, kNoise, rng);
+  }
+}
+
+TEST(AicpRegistrar, ARefusedReadingIsAlignedAgainstTheLatestAlignedCloud) {
+  // The room changes while the robot walks: the boards along the long walls are there by the
+  // first reading (23 % of its points: the trimmed filter keeps them out, it aligns), the rest
+  // by the second (41 % against the reference: eq. 9 fails). Against the first reading, which
+  // has the long boards, the second is 23 % new again and aligns.
+  for (const bool on_refusal : {false, true}) {
+    AicpParams params;
+    params.reference_update_on_refusal = on_refusal;
+    AicpRegistrar reg(LidarGeometry{}, params);
+    const AicpResult first = reg.process(reading_at(*test::room(kNoise, 1)));
+    ASSERT_EQ(first.outcome, AicpOutcome::kReferenceSet);
+    Points::Ptr scene1 = test::room(kNoise, 2);
+    add_boards(*scene1, true, false, 12);
+    const AicpResult a1 =
+        reg.process(reading_with_error(*scene1, rpy(0.0, 0.0, 0.01), {0.05, -0.03, 0.0}));
+    ASSERT_EQ(a1.outcome, AicpOutcome::kAligned)
+        << outcome_name(a1.outcome) << " qO " << a1.residual_q_overlap_m;
+    Points::Ptr scene2 = test::room(kNoise, 3);
+    add_boards(*scene2, true, true, 13);
+    const Mat3 R_err = rpy(0.0, 0.0, -0.01);
+    const AicpResult a2 = reg.process(reading_with_error(*scene2, R_err, {-0.04, 0.05, 0.0}));
+    if (!on_refusal) {
+      EXPECT_EQ(a2.outcome, AicpOutcome::kResidualTooHigh)
+          << outcome_name(a2.outcome) << " qO " << a2.residual_q_overlap_m;
+      EXPECT_FALSE(a2.reference_updated);
+      EXPECT_EQ(a2.reference_id, first.reference_id);
+      continue;
+    }
+    ASSERT_EQ(a2.outcome, AicpOutcome::kAligned)
+        << outcome_name(a2.outcome) << " qO " << a2.residual_q_overlap_m;
+    EXPECT_TRUE(a2.reference_updated);
+    EXPECT_NE(a2.reference_id, first.reference_id);
+    EXPECT_LT(a2.residual_q_overlap_m, params.alpha_m);
+    EXPECT_LT(a2.p_w_b.norm(), 0.01);  // the true pose, through the first reading's alignment
+    EXPECT_LT(angle_deg(a2.R_w_b), 0.2);
+  }
+}
+
 TEST(AicpRegistrar, RefusesBadInput) {
   AicpRegistrar reg(LidarGeometry{}, AicpParams{});
   Reading empty;

@@ -33,6 +33,12 @@ struct AicpParams {
   double overlap_cell_m = 0.4;
   // Below this overlap the reference is replaced by the latest successfully aligned cloud.
   double reference_update_overlap = 0.11;
+  // A reading refused by eq. 7-9 against the reference is aligned once more against the latest
+  // successfully aligned cloud, which becomes the reference (it is nearer the reading). Far from
+  // the reference its walls are seen from 6-9 m and the residuals grow past alpha while the
+  // overlap is still far above 11 %: without this, every sweep there is refused and the
+  // estimator drifts until the overlap rule fires.
+  bool reference_update_on_refusal = true;
   // Covariance of an alignment: the ICP's (residual variance times the inverse information),
   // times this, and no smaller than the floors.
   double covariance_inflation = 10.0;

@@ -2,7 +2,8 @@
 // Auto-tuned ICP (paper §V-C, [16]): each reading is aligned to a common reference cloud, from
 // the estimator's pose, with the outlier filter tuned by the overlap; the alignment is accepted
 // by the success tests of eq. 7-9 and an alignability check; when the overlap falls below 11 %
-// the reference is replaced by the latest successfully aligned cloud.
+// (or, with reference_update_on_refusal, when eq. 7-9 refuse a reading) the reference is replaced
+// by the latest successfully aligned cloud.
 #include <cstdint>
 #include <memory>
 
@@ -66,6 +67,11 @@ class AicpRegistrar {
   struct Candidate;  // an aligned reading: the reference after the next forced update
   std::unique_ptr<Reference> make_reference(std::uint32_t id, const Mat3& R_w_b, const Vec3& p_w_b,
                                             const Points& points) const;
+  /// The latest aligned cloud as the reference; false (reference kept) if there is none.
+  bool promote_last_aligned();
+  /// ICP of the reading against the reference and the tests of eq. 7-9 and alignability; fills
+  /// res's figures and returns its outcome (kAligned or why not).
+  AicpOutcome align(const Points& points, AicpResult& res, IcpResult& icp) const;
 
   LidarGeometry geometry_;
   AicpParams params_;
