@@ -118,14 +118,16 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
                " real-time factor |\n");
   std::fprintf(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& r : runs) {
+    // Slower than 10x (rendering and VO, or a loaded machine): two decimals, not "0x".
+    const double realtime = r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0;
     std::fprintf(out,
                  "| %s | %s | %.1f | %.3f | %.2f | %.3f | %.3f / %.2f | %.3f / %.2f | %.2f |"
-                 " %.0fx |\n",
+                 " %.*fx |\n",
                  r.imu.c_str(), pretty_config(r.config), r.distance_m, r.ate.rmse_m,
                  100.0 * r.rpe.translation_rmse_m, r.rpe.rotation_rmse_deg,
                  r.eq11.translation_median_m, r.eq11.rotation_median_deg,
                  r.eq11.translation_final_m, r.eq11.rotation_final_deg, 100.0 * r.velocity_rms,
-                 r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0);
+                 realtime < 10.0 ? 2 : 0, realtime);
   }
   std::fprintf(out,
                "\neq. 11: dT = T_e T_c^-1 at every full laser sweep (%.1f s at %.0f RPM), T_c from "
