@@ -1,0 +1,157 @@
+// LidarDatasetReader on hand-written files of docs/dataset.md's lidar layout: the geometry and
+// every line read back bit for bit, and broken files refused with the reason, never a crash.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <vector>
+
+#include "legato/aicp/lidar_dataset.hpp"
+
+namespace legato::aicp {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kBeams = 5;
+
+void write_yaml(const std::string& dir, int beams) {
+  std::ofstream y(dir + "/dataset.yaml");
+  y << "scenario: test\nlidar:\n  scan_rate_hz: 40.0\n  beams: " << beams
+    << "\n  fov_rad: 4.712388980\n  min_range_m: 0.10\n  max_range_m: 30.0\n"
+       "  range_sigma_m: 0.010\n  spindle_rpm: 10.0\n  t_base_spindle: [0.4500, 0.0000, 0.2000]\n";
+}
+
+void put_f32_le(std::ofstream& f, float x) {
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &x, sizeof(bits));
+  for (int k = 0; k < 4; ++k) f.put(static_cast<char>((bits >> (8 * k)) & 0xFFU));
+}
+
+/// `lines` lines of kBeams beams; line k's beam i has range k + 0.25 i (beam 3 of line 1: NaN).
+std::string make_dataset(const std::string& name, int lines) {
+  const std::string dir = ::testing::TempDir() + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/lidar");
+  write_yaml(dir, kBeams);
+  std::ofstream csv(dir + "/lidar/scans.csv");
+  std::ofstream bin(dir + "/lidar/ranges.f32", std::ios::binary);
+  csv << "index,start_ns,beam_period_ns,spindle_angle_start,spindle_rate_rad_s,beams\n";
+  for (int k = 0; k < lines; ++k) {
+    csv << k << "," << 1'000'000'000LL + 25'000'000LL * k << ",23148," << 0.026 * k
+        << ",1.047197551," << kBeams << "\n";
+    for (int i = 0; i < kBeams; ++i) {
+      const float r = (k == 1 && i == 3) ? std::numeric_limits<float>::quiet_NaN()
+                                         : static_cast<float>(k) + 0.25F * static_cast<float>(i);
+      put_f32_le(bin, r);
+    }
+  }
+  return dir;
+}
+
+TEST(LidarDataset, ReadsTheGeometryAndEveryLine) {
+  const std::string dir = make_dataset("legato_lidar_ok", 4);
+  std::string error;
+  auto reader = LidarDatasetReader::open(dir, error);
+  ASSERT_TRUE(reader) << error;
+  const LidarDatasetInfo& i = reader->info();
+  EXPECT_EQ(i.geometry.beams, kBeams);
+  EXPECT_NEAR(i.geometry.fov_rad, 4.71238898, 1e-8);
+  EXPECT_DOUBLE_EQ(i.geometry.t_base_spindle.x(), 0.45);
+  EXPECT_DOUBLE_EQ(i.geometry.t_base_spindle.z(), 0.2);
+  EXPECT_DOUBLE_EQ(i.scan_rate_hz, 40.0);
+  EXPECT_DOUBLE_EQ(i.min_range_m, 0.1);
+  EXPECT_DOUBLE_EQ(i.max_range_m, 30.0);
+  EXPECT_DOUBLE_EQ(i.spindle_rpm, 10.0);
+  EXPECT_EQ(i.lines, 4U);
+  LineScan line;
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_EQ(reader->next(line, error), LidarRead::kLine) << error;
+    EXPECT_EQ(line.start_ns, 1'000'000'000LL + 25'000'000LL * k);
+    EXPECT_EQ(line.beam_period_ns, 23148);
+    EXPECT_DOUBLE_EQ(line.spindle_angle_start, 0.026 * k);
+    EXPECT_DOUBLE_EQ(line.spindle_rate, 1.047197551);
+    ASSERT_EQ(line.ranges.size(), static_cast<std::size_t>(kBeams));
+    EXPECT_EQ(line.ranges[4], static_cast<float>(k) + 1.0F);
+    if (k == 1) {
+      EXPECT_TRUE(std::isnan(line.ranges[3]));  // left for the accumulator
+    }
+  }
+  EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+  EXPECT_TRUE(error.empty()) << error;
+  EXPECT_EQ(reader->lines_read(), 4U);
+}
+
+TEST(LidarDataset, RefusesMissingAndBrokenFiles) {
+  std::string error;
+  // No dataset at all.
+  EXPECT_FALSE(LidarDatasetReader::open(::testing::TempDir() + "legato_lidar_none", error));
+  EXPECT_NE(error.find("dataset.yaml"), std::string::npos) << error;
+  // Recorded without the LIDAR.
+  const std::string dir = make_dataset("legato_lidar_broken", 3);
+  {
+    std::ofstream y(dir + "/dataset.yaml");
+    y << "scenario: test\n";
+  }
+  EXPECT_FALSE(LidarDatasetReader::open(dir, error));
+  EXPECT_NE(error.find("no lidar section"), std::string::npos) << error;
+  // A geometry out of range.
+  write_yaml(dir, 1);
+  EXPECT_FALSE(LidarDatasetReader::open(dir, error));
+  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
+  // A missing ranges file.
+  write_yaml(dir, kBeams);
+  fs::remove(dir + "/lidar/ranges.f32");
+  EXPECT_FALSE(LidarDatasetReader::open(dir, error));
+  EXPECT_NE(error.find("ranges.f32"), std::string::npos) << error;
+}
+
+TEST(LidarDataset, EndsWithTheReasonAtATruncatedOrMalformedFile) {
+  std::string error;
+  LineScan line;
+  {
+    // ranges.f32 cut inside the third line.
+    const std::string dir = make_dataset("legato_lidar_cut", 3);
+    fs::resize_file(dir + "/lidar/ranges.f32", (2 * kBeams + 2) * 4);
+    auto reader = LidarDatasetReader::open(dir, error);
+    ASSERT_TRUE(reader) << error;
+    EXPECT_EQ(reader->next(line, error), LidarRead::kLine);
+    EXPECT_EQ(reader->next(line, error), LidarRead::kLine);
+    EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+    EXPECT_NE(error.find("ends inside this line (8 of 20 bytes)"), std::string::npos) << error;
+  }
+  {
+    // A malformed second row: the lines after it cannot be found in ranges.f32.
+    const std::string dir = make_dataset("legato_lidar_row", 3);
+    std::ofstream csv(dir + "/lidar/scans.csv");
+    csv << "index,start_ns,beam_period_ns,spindle_angle_start,spindle_rate_rad_s,beams\n"
+        << "0,1000000000,23148,0.0,1.047197551,5\n"
+        << "1,10250000x0,23148,0.026,1.047197551,5\n"
+        << "2,1050000000,23148,0.052,1.047197551,5\n";
+    csv.close();
+    auto reader = LidarDatasetReader::open(dir, error);
+    ASSERT_TRUE(reader) << error;
+    EXPECT_EQ(reader->next(line, error), LidarRead::kLine);
+    EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+    EXPECT_NE(error.find("row 2: malformed"), std::string::npos) << error;
+  }
+  {
+    // A row claiming an absurd beam count.
+    const std::string dir = make_dataset("legato_lidar_beams", 2);
+    std::ofstream csv(dir + "/lidar/scans.csv");
+    csv << "index,start_ns,beam_period_ns,spindle_angle_start,spindle_rate_rad_s,beams\n"
+        << "0,1000000000,23148,0.0,1.047197551,2000000000\n";
+    csv.close();
+    auto reader = LidarDatasetReader::open(dir, error);
+    ASSERT_TRUE(reader) << error;
+    EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+    EXPECT_NE(error.find("2000000000 beams"), std::string::npos) << error;
+  }
+}
+
+}  // namespace
+}  // namespace legato::aicp
