@@ -177,9 +177,9 @@ void add_boards(Points& scene, bool long_walls, bool short_walls_and_platform, s
 
 TEST(AicpRegistrar, ARefusedReadingIsAlignedAgainstTheLatestAlignedCloud) {
   // The room changes while the robot walks: the boards along the long walls are there by the
-  // first reading (23 % of its points: the trimmed filter keeps them out, it aligns), the rest
-  // by the second (41 % against the reference: eq. 9 fails). Against the first reading, which
-  // has the long boards, the second is 23 % new again and aligns.
+  // first reading (by area 23 % of its surface: the trimmed filter keeps them out, it aligns),
+  // the rest by the second (41 % new against the reference: eq. 9 fails). Against the first
+  // reading, which has the long boards, the second is 23 % new again and aligns.
   for (const bool on_refusal : {false, true}) {
     AicpParams params;
     params.reference_update_on_refusal = on_refusal;
