@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <sstream>
 #include <vector>
 
@@ -15,7 +16,6 @@ namespace {
 constexpr long kMaxBeams = 100000;
 
 struct Row {
-  long index = 0;
   std::int64_t start_ns = 0;
   std::int64_t beam_period_ns = 0;
   double angle_start = 0.0;
@@ -41,7 +41,7 @@ bool parse_row(const std::string& line, Row& r) {
       if (used != v.size()) throw std::invalid_argument(v);
       return x;
     };
-    r.index = static_cast<long>(whole(col[0]));
+    whole(col[0]);  // the index: checked, not used
     r.start_ns = whole(col[1]);
     r.beam_period_ns = whole(col[2]);
     r.angle_start = real(col[3]);
@@ -96,7 +96,7 @@ std::unique_ptr<LidarDatasetReader> LidarDatasetReader::open(const std::string& 
   }
   const LidarDatasetInfo& i = r->info_;
   if (i.geometry.beams < 2 || i.geometry.beams > kMaxBeams ||
-      !(i.geometry.fov_rad > 0.0 && i.geometry.fov_rad < 2.0 * 3.14159265358979) ||
+      !(i.geometry.fov_rad > 0.0 && i.geometry.fov_rad < 2.0 * std::numbers::pi) ||
       !(i.scan_rate_hz > 0.0) || !(i.min_range_m >= 0.0 && i.max_range_m > i.min_range_m) ||
       !i.geometry.t_base_spindle.allFinite()) {
     error = yaml_path +

@@ -26,6 +26,15 @@ void write_yaml(const std::string& dir, int beams) {
        "  range_sigma_m: 0.010\n  spindle_rpm: 10.0\n  t_base_spindle: [0.4500, 0.0000, 0.2000]\n";
 }
 
+constexpr const char* kScansHeader =
+    "index,start_ns,beam_period_ns,spindle_angle_start_rad,spindle_rate_rad_s,beams\n";
+
+/// Replaces dir's scans.csv with the header and `rows` (ranges.f32 is left as it is).
+void write_scans(const std::string& dir, const std::string& rows) {
+  std::ofstream csv(dir + "/lidar/scans.csv");
+  csv << kScansHeader << rows;
+}
+
 void put_f32_le(std::ofstream& f, float x) {
   std::uint32_t bits = 0;
   std::memcpy(&bits, &x, sizeof(bits));
@@ -40,7 +49,7 @@ std::string make_dataset(const std::string& name, int lines) {
   write_yaml(dir, kBeams);
   std::ofstream csv(dir + "/lidar/scans.csv");
   std::ofstream bin(dir + "/lidar/ranges.f32", std::ios::binary);
-  csv << "index,start_ns,beam_period_ns,spindle_angle_start,spindle_rate_rad_s,beams\n";
+  csv << kScansHeader;
   for (int k = 0; k < lines; ++k) {
     csv << k << "," << 1'000'000'000LL + 25'000'000LL * k << ",23148," << 0.026 * k
         << ",1.047197551," << kBeams << "\n";
@@ -127,12 +136,10 @@ TEST(LidarDataset, EndsWithTheReasonAtATruncatedOrMalformedFile) {
   {
     // A malformed second row: the lines after it cannot be found in ranges.f32.
     const std::string dir = make_dataset("legato_lidar_row", 3);
-    std::ofstream csv(dir + "/lidar/scans.csv");
-    csv << "index,start_ns,beam_period_ns,spindle_angle_start,spindle_rate_rad_s,beams\n"
-        << "0,1000000000,23148,0.0,1.047197551,5\n"
-        << "1,10250000x0,23148,0.026,1.047197551,5\n"
-        << "2,1050000000,23148,0.052,1.047197551,5\n";
-    csv.close();
+    write_scans(dir,
+                "0,1000000000,23148,0.0,1.047197551,5\n"
+                "1,10250000x0,23148,0.026,1.047197551,5\n"
+                "2,1050000000,23148,0.052,1.047197551,5\n");
     auto reader = LidarDatasetReader::open(dir, error);
     ASSERT_TRUE(reader) << error;
     EXPECT_EQ(reader->next(line, error), LidarRead::kLine);
@@ -142,10 +149,7 @@ TEST(LidarDataset, EndsWithTheReasonAtATruncatedOrMalformedFile) {
   {
     // A row claiming an absurd beam count.
     const std::string dir = make_dataset("legato_lidar_beams", 2);
-    std::ofstream csv(dir + "/lidar/scans.csv");
-    csv << "index,start_ns,beam_period_ns,spindle_angle_start,spindle_rate_rad_s,beams\n"
-        << "0,1000000000,23148,0.0,1.047197551,2000000000\n";
-    csv.close();
+    write_scans(dir, "0,1000000000,23148,0.0,1.047197551,2000000000\n");
     auto reader = LidarDatasetReader::open(dir, error);
     ASSERT_TRUE(reader) << error;
     EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
