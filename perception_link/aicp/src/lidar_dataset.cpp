@@ -2,10 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 namespace legato::aicp {
@@ -90,6 +93,7 @@ std::unique_ptr<LidarDatasetReader> LidarDatasetReader::open(const std::string& 
     i.min_range_m = l["min_range_m"].as<double>();
     i.max_range_m = l["max_range_m"].as<double>();
     i.spindle_rpm = l["spindle_rpm"].as<double>();
+    i.live = root["live"] && root["live"].as<bool>();
   } catch (const YAML::Exception& e) {
     error = yaml_path + ": " + e.what();
     return nullptr;
@@ -113,8 +117,8 @@ std::unique_ptr<LidarDatasetReader> LidarDatasetReader::open(const std::string& 
     }
     std::string line;
     std::getline(count, line);  // header
-    while (std::getline(count, line))
-      if (!line.empty()) ++r->info_.lines;
+    while (!r->info_.live && std::getline(count, line))
+      if (!line.empty() && line != "end") ++r->info_.lines;
   }
   r->scans_.open(r->scans_path_);
   std::string header;
@@ -132,9 +136,38 @@ std::unique_ptr<LidarDatasetReader> LidarDatasetReader::open(const std::string& 
   return r;
 }
 
+bool LidarDatasetReader::read_row(std::string& line) {
+  if (!info_.live) return static_cast<bool>(std::getline(scans_, line));
+  scans_.clear();
+  const std::streampos at = scans_.tellg();
+  if (std::getline(scans_, line) && !scans_.eof()) return true;
+  scans_.clear();
+  scans_.seekg(at);  // a partial row, or none yet
+  return false;
+}
+
 LidarRead LidarDatasetReader::next(LineScan& out, std::string& error) {
+  using Clock = std::chrono::steady_clock;
+  const auto give_up = Clock::now() + std::chrono::duration<double>(idle_timeout_s_);
   std::string line;
-  while (std::getline(scans_, line)) {
+  while (!end_seen_) {
+    if (!read_row(line)) {
+      if (!info_.live) return LidarRead::kEnd;
+      if (stop_ != nullptr && stop_->load()) return LidarRead::kEnd;
+      if (Clock::now() > give_up) {
+        char waited[32];
+        std::snprintf(waited, sizeof waited, "%.1f", idle_timeout_s_);
+        error = scans_path_ + ": no new line for " + waited +
+                " s: the stream stopped without its end row";
+        return LidarRead::kEnd;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
+    if (line == "end") {
+      end_seen_ = true;
+      break;
+    }
     ++row_;
     if (line.empty()) continue;
     const std::string where = scans_path_ + " row " + std::to_string(row_);
@@ -149,6 +182,7 @@ LidarRead LidarDatasetReader::next(LineScan& out, std::string& error) {
       return LidarRead::kEnd;
     }
     bytes_.resize(static_cast<std::size_t>(r.beams) * 4);
+    ranges_.clear();  // a live stream's ranges may have been at their end before this line
     ranges_.read(bytes_.data(), static_cast<std::streamsize>(bytes_.size()));
     if (ranges_.gcount() != static_cast<std::streamsize>(bytes_.size())) {
       error = where + ": ranges.f32 ends inside this line (" + std::to_string(ranges_.gcount()) +

@@ -1,5 +1,6 @@
 // LidarDatasetReader on hand-written files of docs/dataset.md's lidar layout: the geometry and
-// every line read back bit for bit, and broken files refused with the reason, never a crash.
+// every line read back bit for bit, and broken files refused with the reason, never a crash; a
+// live stream followed as it grows, half-written rows waited for, its end row and its stop.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <thread>
 #include <vector>
 
 #include "legato/aicp/lidar_dataset.hpp"
@@ -155,6 +157,77 @@ TEST(LidarDataset, EndsWithTheReasonAtATruncatedOrMalformedFile) {
     EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
     EXPECT_NE(error.find("2000000000 beams"), std::string::npos) << error;
   }
+}
+
+TEST(LidarDataset, FollowsALiveStreamAsItGrows) {
+  const std::string dir = ::testing::TempDir() + "legato_lidar_live";
+  fs::remove_all(dir);
+  fs::create_directories(dir + "/lidar");
+  write_yaml(dir, kBeams);
+  { std::ofstream(dir + "/dataset.yaml", std::ios::app) << "live: true\n"; }
+  write_scans(dir, "");
+  { std::ofstream(dir + "/lidar/ranges.f32", std::ios::binary); }
+  std::string error;
+  auto reader = LidarDatasetReader::open(dir, error);
+  ASSERT_TRUE(reader) << error;
+  EXPECT_TRUE(reader->info().live);
+  EXPECT_EQ(reader->info().lines, 0U);
+  reader->set_idle_timeout(5.0);
+  // The writer: three lines 20 ms apart, the ranges first, each row in two halves 5 ms apart
+  // (the reader must not take half a row), then the end row.
+  std::thread writer([&dir] {
+    std::ofstream bin(dir + "/lidar/ranges.f32", std::ios::binary | std::ios::app);
+    std::ofstream csv(dir + "/lidar/scans.csv", std::ios::app);
+    for (int k = 0; k < 3; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      for (int i = 0; i < kBeams; ++i) put_f32_le(bin, 10.0F * static_cast<float>(k + 1));
+      bin.flush();
+      csv << k << "," << 1'000'000'000LL + 25'000'000LL * k << ",23148," << std::flush;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      csv << 0.026 * k << ",1.047197551," << kBeams << "\n" << std::flush;
+    }
+    csv << "end\n" << std::flush;
+  });
+  LineScan line;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(reader->next(line, error), LidarRead::kLine) << "line " << k << ": " << error;
+    EXPECT_EQ(line.start_ns, 1'000'000'000LL + 25'000'000LL * k);
+    ASSERT_EQ(line.ranges.size(), static_cast<std::size_t>(kBeams));
+    EXPECT_FLOAT_EQ(line.ranges[4], 10.0F * static_cast<float>(k + 1));
+  }
+  EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+  EXPECT_TRUE(error.empty()) << error;
+  writer.join();
+  EXPECT_EQ(reader->lines_read(), 3U);
+
+  // Reopened: the same three lines, then the end row at once (no wait).
+  reader = LidarDatasetReader::open(dir, error);
+  ASSERT_TRUE(reader) << error;
+  for (int k = 0; k < 3; ++k) ASSERT_EQ(reader->next(line, error), LidarRead::kLine);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(1));
+
+  // Without the end row: waited out for the idle timeout, with the reason; a stop flag ends the
+  // wait at once.
+  write_scans(dir, "0,1000000000,23148,0.0,1.047197551,5\n");
+  reader = LidarDatasetReader::open(dir, error);
+  ASSERT_TRUE(reader) << error;
+  reader->set_idle_timeout(0.2);
+  ASSERT_EQ(reader->next(line, error), LidarRead::kLine);
+  EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+  EXPECT_NE(error.find("no new line for 0.2 s: the stream stopped without its end row"),
+            std::string::npos)
+      << error;
+  reader = LidarDatasetReader::open(dir, error);
+  ASSERT_TRUE(reader) << error;
+  reader->set_idle_timeout(60.0);
+  const std::atomic<bool> stop{true};
+  reader->set_stop_flag(&stop);
+  ASSERT_EQ(reader->next(line, error), LidarRead::kLine);
+  error.clear();
+  EXPECT_EQ(reader->next(line, error), LidarRead::kEnd);
+  EXPECT_TRUE(error.empty()) << error;
 }
 
 }  // namespace

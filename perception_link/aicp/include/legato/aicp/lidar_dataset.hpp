@@ -9,6 +9,12 @@
 // reason. The lines' contents (the beam count against the geometry, times in order, the beam
 // period and spindle rate, non-finite or out-of-window ranges) are the accumulator's to refuse
 // and count (ScanAccumulator::add).
+//
+// A live stream (`legato-sim play --lidar-stream DIR`: dataset.yaml says `live: true`) is read as
+// it grows: a line counts once its row's newline is there (the writer appends the ranges first),
+// a row `end` ends it, and a stream with no new line for the idle timeout has stopped (the
+// reading ends with that reason).
+#include <atomic>
 #include <cstdint>
 #include <fstream>
 #include <memory>
@@ -24,7 +30,8 @@ struct LidarDatasetInfo {
   double min_range_m = 0.5;
   double max_range_m = 30.0;
   double spindle_rpm = 10.0;
-  std::size_t lines = 0;  // rows in scans.csv
+  std::size_t lines = 0;  // rows in scans.csv (0 for a live stream)
+  bool live = false;      // a stream being written: its times are on CLOCK_MONOTONIC already
 };
 
 enum class LidarRead : std::uint8_t { kLine, kEnd };
@@ -39,9 +46,15 @@ class LidarDatasetReader {
   /// (`error` set) the files end in a way the lines after cannot be read from.
   LidarRead next(LineScan& out, std::string& error);
   [[nodiscard]] std::size_t lines_read() const { return read_; }
+  /// Live stream: next() returns kEnd soon after *stop becomes true.
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
+  /// Live stream: no new line for this long ends the reading (it stopped without its end row).
+  void set_idle_timeout(double seconds) { idle_timeout_s_ = seconds; }
 
  private:
   LidarDatasetReader() = default;
+  /// The next whole row of scans.csv, if there is one yet (a partial row is read again later).
+  bool read_row(std::string& line);
   LidarDatasetInfo info_;
   std::string scans_path_;
   std::ifstream scans_;
@@ -49,6 +62,9 @@ class LidarDatasetReader {
   std::size_t row_ = 0;  // rows of scans.csv taken, header excluded
   std::size_t read_ = 0;
   std::string bytes_;  // one line's ranges as read
+  const std::atomic<bool>* stop_ = nullptr;
+  double idle_timeout_s_ = 20.0;
+  bool end_seen_ = false;
 };
 
 }  // namespace legato::aicp
