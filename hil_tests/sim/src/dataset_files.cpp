@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace legato::sim::files {
@@ -68,6 +69,34 @@ void write_camera_yaml(std::FILE* f, const StereoCameraSpec& s) {
                s.width, s.height, s.fx, s.fy, s.cx, s.cy, s.baseline, s.rate_hz, s.latency_s,
                s.depth_noise_k, s.t_base_cam.x(), s.t_base_cam.y(), s.t_base_cam.z(), R(0, 0),
                R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+}
+
+void write_lidar_yaml(std::FILE* f, const SpinningLidarSpec& s) {
+  std::fprintf(f,
+               "lidar:\n  scan_rate_hz: %.1f\n  beams: %d\n  fov_rad: %.9f\n"
+               "  min_range_m: %.2f\n  max_range_m: %.1f\n  range_sigma_m: %.3f\n"
+               "  spindle_rpm: %.1f\n  t_base_spindle: [%.4f, %.4f, %.4f]\n",
+               s.scan_rate_hz, s.beams, s.fov_rad, s.min_range, s.max_range, s.range_sigma,
+               s.spindle_rpm, s.t_base_spindle.x(), s.t_base_spindle.y(), s.t_base_spindle.z());
+}
+
+void write_scan_row(std::FILE* f, long index, const LidarScan& scan) {
+  std::fprintf(f, "%ld,%lld,%lld,%.9f,%.9f,%zu\n", index,
+               static_cast<long long>(scan.start_time_ns),
+               static_cast<long long>(scan.beam_period_ns), scan.spindle_angle_start,
+               scan.spindle_rate, scan.ranges.size());
+}
+
+void write_lidar_ranges(std::FILE* f, const std::vector<float>& ranges) {
+  for (float x : ranges) {
+    std::uint32_t bits = 0;
+    static_assert(sizeof(bits) == sizeof(x));
+    std::memcpy(&bits, &x, sizeof(bits));
+    const std::uint8_t b[4] = {
+        static_cast<std::uint8_t>(bits), static_cast<std::uint8_t>(bits >> 8),
+        static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 24)};
+    std::fwrite(b, 1, 4, f);
+  }
 }
 
 }  // namespace legato::sim::files

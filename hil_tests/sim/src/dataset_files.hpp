@@ -1,11 +1,13 @@
 #pragma once
 // The file writers shared by `legato-sim record` (dataset_writer.cpp) and the live camera stream
-// of `legato-sim play` (camera_stream.cpp): both write legato's dataset layout (docs/dataset.md).
+// and LIDAR streams of `legato-sim play` (camera_stream.cpp, lidar_stream.cpp): both write legato's
+// dataset layout (docs/dataset.md).
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include "legato/sim/spinning_lidar.hpp"
 #include "legato/sim/stereo_camera.hpp"
 
 namespace legato::sim::files {
@@ -43,5 +45,15 @@ std::string frame_file_name(long index);
 /// The header row of camera/frames.csv.
 inline constexpr const char* kFramesCsvHeader =
     "index,capture_ns,arrival_ns,ambient,blur_px,grey,depth\n";
+
+/// The `lidar:` section of dataset.yaml (rate, beams, field of view, range, spindle).
+void write_lidar_yaml(std::FILE* f, const SpinningLidarSpec& spec);
+/// Line `index`'s row of lidar/scans.csv (its ranges: the next beams x 4 bytes of ranges.f32).
+void write_scan_row(std::FILE* f, long index, const LidarScan& scan);
+/// A line's ranges as little-endian float32, appended to lidar/ranges.f32.
+void write_lidar_ranges(std::FILE* f, const std::vector<float>& ranges);
+/// The header row of lidar/scans.csv.
+inline constexpr const char* kScansCsvHeader =
+    "index,start_ns,beam_period_ns,spindle_angle_start_rad,spindle_rate_rad_s,beams\n";
 
 }  // namespace legato::sim::files

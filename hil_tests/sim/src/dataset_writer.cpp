@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -23,18 +22,6 @@ using Clock = std::chrono::steady_clock;
 using files::File;
 using files::write_pgm16_mm;
 using files::write_pgm8;
-
-void write_f32_le(std::FILE* f, const std::vector<float>& v) {
-  for (float x : v) {
-    std::uint32_t bits = 0;
-    static_assert(sizeof(bits) == sizeof(x));
-    std::memcpy(&bits, &x, sizeof(bits));
-    const std::uint8_t b[4] = {
-        static_cast<std::uint8_t>(bits), static_cast<std::uint8_t>(bits >> 8),
-        static_cast<std::uint8_t>(bits >> 16), static_cast<std::uint8_t>(bits >> 24)};
-    std::fwrite(b, 1, 4, f);
-  }
-}
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -97,16 +84,7 @@ DatasetSummary record_dataset(const RobotModel& model,
                    std::string(model.legs[static_cast<std::size_t>(l)].name_view()).c_str());
     std::fprintf(f, "]\n");
     if (o.camera) files::write_camera_yaml(f, cam_spec);
-    if (o.lidar) {
-      std::fprintf(f,
-                   "lidar:\n  scan_rate_hz: %.1f\n  beams: %d\n  fov_rad: %.9f\n"
-                   "  min_range_m: %.2f\n  max_range_m: %.1f\n  range_sigma_m: %.3f\n"
-                   "  spindle_rpm: %.1f\n  t_base_spindle: [%.4f, %.4f, %.4f]\n",
-                   lidar_spec.scan_rate_hz, lidar_spec.beams, lidar_spec.fov_rad,
-                   lidar_spec.min_range, lidar_spec.max_range, lidar_spec.range_sigma,
-                   lidar_spec.spindle_rpm, lidar_spec.t_base_spindle.x(),
-                   lidar_spec.t_base_spindle.y(), lidar_spec.t_base_spindle.z());
-    }
+    if (o.lidar) files::write_lidar_yaml(f, lidar_spec);
     meta.close();
   }
 
@@ -139,9 +117,7 @@ DatasetSummary record_dataset(const RobotModel& model,
     std::filesystem::create_directories(dir + "/lidar");
     scans_f = std::make_unique<File>(dir + "/lidar/scans.csv", "w");
     ranges_f = std::make_unique<File>(dir + "/lidar/ranges.f32", "wb");
-    std::fprintf(
-        scans_f->get(),
-        "index,start_ns,beam_period_ns,spindle_angle_start_rad,spindle_rate_rad_s,beams\n");
+    std::fputs(files::kScansCsvHeader, scans_f->get());
   }
   const BaseMotion& motion = sim.motion();
   const BasePoseAt pose_at = [&motion](double t, Mat3& R, Vec3& p) {
@@ -206,11 +182,8 @@ DatasetSummary record_dataset(const RobotModel& model,
     if (o.lidar && k % lidar_every == 0) {
       const auto r0 = Clock::now();
       lidar.scan(t, s.start_time_ns, pose_at, scan);
-      std::fprintf(scans_f->get(), "%ld,%lld,%lld,%.9f,%.9f,%zu\n", sum.lidar_scans,
-                   static_cast<long long>(scan.start_time_ns),
-                   static_cast<long long>(scan.beam_period_ns), scan.spindle_angle_start,
-                   scan.spindle_rate, scan.ranges.size());
-      write_f32_le(ranges_f->get(), scan.ranges);
+      files::write_lidar_ranges(ranges_f->get(), scan.ranges);
+      files::write_scan_row(scans_f->get(), sum.lidar_scans, scan);
       ++sum.lidar_scans;
       sum.lidar_s += seconds_since(r0);
     }

@@ -10,12 +10,14 @@
 //   legato-sim play   --scenario S --config FILE [--duration S] [--imu mems|fog] [--seed N]
 //                     [--truth FILE] [--start-delay S] [--fault F]... [--no-vibration]
 //                     [--rate HZ] [--camera-stream DIR [--camera-size WxH] [--camera-rate HZ]]
+//                     [--lidar-stream DIR]
 // (`run` and `play` take --rate HZ: the IMU and joint sample rate, 1000 by default.)
 //   legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]
 //
 // `play` puts the simulated robot on the CAN interfaces of the config's drivers: section, in real
 // time and in the device protocols (the HIL rig), and with --camera-stream the camera as a live
-// stream for legato-perception (legato/sim/camera_stream.hpp); `hil-compare` scores what a
+// stream for legato-perception (legato/sim/camera_stream.hpp), with --lidar-stream the spinning
+// LIDAR (legato/sim/lidar_stream.hpp) for its AICP; `hil-compare` scores what a
 // controller read from legato's shared memory against that run's ground truth. `run` evaluates the
 // online estimate (the state published at each tick, paper Fig. 6 right) with the paper's metrics;
 // `record` writes the dataset format of docs/dataset.md.
@@ -56,7 +58,7 @@ struct Options {
   double camera_rate = 10.0;
   std::string configs = "imu-lo,imu-lo-vo,imu-lo-aicp,imu-lo-vo-aicp";
   bool camera = true, lidar = true;
-  std::string truth, estimate, camera_stream;
+  std::string truth, estimate, camera_stream, lidar_stream;
   double start_delay_s = 0.5;
   std::vector<std::string> faults;
   double rate_hz = 1000.0;
@@ -119,7 +121,7 @@ int usage(const std::string& why) {
       "                      [--seed N] [--truth FILE] [--start-delay S] [--fault F]...\n"
       "                      [--rate HZ]   (run takes --rate too; default 1000)\n"
       "                      [--camera-stream DIR [--camera-size WxH (512x512)]\n"
-      "                      [--camera-rate HZ]]\n"
+      "                      [--camera-rate HZ]] [--lidar-stream DIR]\n"
       "       legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]\n"
       "F: imu-gap@T:D, bus-silent@T:D:BUS, bus-off@T:D:BUS, garbage@T:D:HZ, error-passive@T:D:BUS\n"
       "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, "
@@ -185,6 +187,8 @@ std::string parse(int argc, char** argv, Options& o) {
       o.truth = v;
     } else if (a == "--camera-stream") {
       o.camera_stream = v;
+    } else if (a == "--lidar-stream") {
+      o.lidar_stream = v;
     } else if (a == "--estimate") {
       o.estimate = v;
     } else if (a == "--fault") {
@@ -272,6 +276,9 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
   po.camera_width = o.camera_size_given ? o.camera_width : 512;
   po.camera_height = o.camera_size_given ? o.camera_height : 512;
   po.camera_rate_hz = o.camera_rate;
+  po.lidar_stream_dir = o.lidar_stream;
+  if (!po.lidar_stream_dir.empty() && po.lidar_stream_dir == po.camera_stream_dir)
+    return usage("--lidar-stream and --camera-stream need folders of their own");
   for (const std::string& text : o.faults) {
     tools::PlayFault f{};
     if (const std::string why = tools::parse_play_fault(text, cfg, f); !why.empty())
@@ -289,6 +296,9 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
         "legato-sim play: camera stream %s: %ld frames published (simulated and rendered ahead in "
         "%.1f s)\n",
         po.camera_stream_dir.c_str(), r.camera_frames, r.render_s);
+  if (!po.lidar_stream_dir.empty())
+    std::printf("legato-sim play: LIDAR stream %s: %ld lines published\n",
+                po.lidar_stream_dir.c_str(), r.lidar_lines);
   return 0;
 }
 

@@ -21,6 +21,7 @@
 #include "legato/drivers/socketcan_bus.hpp"
 #include "legato/sim/camera_rig.hpp"
 #include "legato/sim/camera_stream.hpp"
+#include "legato/sim/lidar_stream.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/world.hpp"
 
@@ -135,6 +136,26 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
   auto camera_tick = [&](long i) {
     return std::lround(static_cast<double>(i) * s.rate_hz / o.camera_rate_hz);
   };
+  // The LIDAR, when streamed: its lines cast from the true motion ahead (as `legato-sim record`
+  // does), with times from the run's start; moved onto CLOCK_MONOTONIC when published.
+  std::optional<sim::LidarStreamWriter> lidar_stream;
+  std::optional<sim::SpinningLidar> lidar;
+  std::vector<sim::LidarScan> lidar_lines;
+  double lidar_rate_hz = 0.0;
+  if (!o.lidar_stream_dir.empty()) {
+    sim::SpinningLidarSpec spec;
+    spec.spindle_rpm = scenario.lidar_rpm;
+    spec.seed = o.seed ^ 0x6c6964ULL;
+    lidar_rate_hz = spec.scan_rate_hz;
+    lidar_stream.emplace(o.lidar_stream_dir, spec);
+    lidar.emplace(spec, world);
+  }
+  const sim::BaseMotion& motion = simulator.motion();
+  const sim::BasePoseAt truth_pose_at = [&motion](double t, Mat3& R, Vec3& p) {
+    const sim::BasePose bp = motion.pose(t);
+    R = bp.rotation;
+    p = bp.position;
+  };
   const auto render0 = std::chrono::steady_clock::now();
   for (long k = 0; k < n; ++k) {
     const sim::SimSample& smp = simulator.step();
@@ -142,6 +163,14 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
       sim::render_at_sample(*camera, simulator, cfg.robot, smp.truth, simulator.time_s(), frame);
       stream->write_images(static_cast<long>(stream_frames.size()), frame);
       stream_frames.push_back({k, frame.ambient, frame.blur_px});
+    }
+    // Line i starts at i / 40 s whatever the sample rate (its beams are cast from the true
+    // motion at their own times), once the simulation has reached it.
+    while (lidar && static_cast<double>(lidar_lines.size()) / lidar_rate_hz <=
+                        static_cast<double>(k) / s.rate_hz) {
+      const double t_line = static_cast<double>(lidar_lines.size()) / lidar_rate_hz;
+      lidar_lines.emplace_back();
+      lidar->scan(t_line, 0, truth_pose_at, lidar_lines.back());
     }
     Tick& t = ticks[static_cast<std::size_t>(k)];
     t.imu = smp.imu;
@@ -152,7 +181,7 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
       r.distance_m += (t.position - ticks[static_cast<std::size_t>(k - 1)].position).norm();
   }
 
-  if (camera)
+  if (camera || lidar)
     r.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - render0).count();
 
   // 2. Open the buses (sending side: no filters, no error frames).
@@ -215,21 +244,48 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
       }
     });
   }
-  // Joins the publisher however the play ends (a send that throws included), then ends the
-  // stream (abandoned when the play failed).
+  // The LIDAR stream's publisher, likewise: each line at the end of its last beam.
+  std::thread lidar_publisher;
+  if (lidar_stream) {
+    lidar_stream->open();
+    lidar_publisher = std::thread([&] {
+      const sched_param normal{};
+      pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+      for (std::size_t i = 0; i < lidar_lines.size(); ++i) {
+        sim::LidarScan& line = lidar_lines[i];
+        line.start_time_ns += t0;
+        const TimeNs arrival =
+            line.start_time_ns +
+            line.beam_period_ns *
+                static_cast<TimeNs>(std::max<std::size_t>(line.ranges.size(), 1) - 1);
+        for (TimeNs now = drivers::monotonic_now_ns(); now < arrival && !abandon;
+             now = drivers::monotonic_now_ns())
+          sleep_until(std::min(arrival, now + kNs / 10));
+        if (abandon) return;
+        lidar_stream->publish(static_cast<long>(i), line);
+        ++r.lidar_lines;
+      }
+    });
+  }
+  // Joins the publishers however the play ends (a send that throws included), then ends the
+  // streams (abandoned when the play failed).
   struct PublisherJoin {
-    std::thread& t;
+    std::thread& camera_thread;
+    std::thread& lidar_thread;
     std::atomic<bool>& abandon;
-    std::optional<sim::CameraStreamWriter>& w;
+    std::optional<sim::CameraStreamWriter>& camera_writer;
+    std::optional<sim::LidarStreamWriter>& lidar_writer;
     void operator()() {
-      if (t.joinable()) t.join();
-      if (w) w->finish();
+      if (camera_thread.joinable()) camera_thread.join();
+      if (lidar_thread.joinable()) lidar_thread.join();
+      if (camera_writer) camera_writer->finish();
+      if (lidar_writer) lidar_writer->finish();
     }
     ~PublisherJoin() {
       abandon = true;
       (*this)();
     }
-  } join_publisher{publisher, abandon, stream};
+  } join_publisher{publisher, lidar_publisher, abandon, stream, lidar_stream};
   for (long k = 0; k < n; ++k) {
     const TimeNs due = t0 + k * period;
     sleep_until(due);
@@ -315,7 +371,8 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     ++r.samples;
   }
 
-  join_publisher();  // the last frames arrive up to the camera's latency after the last sample
+  join_publisher();  // the last frames arrive up to the camera's latency after the last sample,
+                     // the last line at the end of its beams
 
   // 4. Ground truth, stamped with the send time of each IMU sample (the clock legato maps the
   // device's sample time onto).

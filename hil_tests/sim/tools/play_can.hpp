@@ -38,6 +38,9 @@ struct PlayOptions {
   std::string camera_stream_dir;
   int camera_width = 512, camera_height = 512;
   double camera_rate_hz = 10.0;
+  // The spinning LIDAR as a live stream for legato-perception's AICP (legato/sim/lidar_stream.hpp):
+  // simulated before playing, each line published at the end of its last beam. Empty: none.
+  std::string lidar_stream_dir;
 };
 
 struct PlayResult {
@@ -50,6 +53,7 @@ struct PlayResult {
   double distance_m = 0.0;
   long camera_frames = 0;  // published to the camera stream
   double render_s = 0.0;   // wall-clock seconds simulating the run and rendering them, ahead
+  long lidar_lines = 0;    // published to the LIDAR stream
 };
 
 /// Simulates the whole run first (so that the real-time part only sends), then plays it.
