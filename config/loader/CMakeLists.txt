@@ -4,13 +4,15 @@ file(GLOB LEGATO_CONFIG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 add_library(legato_config STATIC ${LEGATO_CONFIG_SOURCES})
 # DriversConfig is plain data in a header of drivers/: legato_config uses that header only and
 # links nothing of legato_drivers (which in turn knows nothing of YAML or of legato_config). The
-# same holds for LinkConfig (perception_link/link) and VoParams (perception_link/vo: no OpenCV).
+# same holds for LinkConfig (perception_link/link), VoParams (perception_link/vo: no OpenCV) and
+# AicpParams (perception_link/aicp: no PCL).
 target_include_directories(legato_config
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/drivers/include
          ${PROJECT_SOURCE_DIR}/rt_core/runtime/include
          ${PROJECT_SOURCE_DIR}/perception_link/link/include
          ${PROJECT_SOURCE_DIR}/perception_link/wire/include
          ${PROJECT_SOURCE_DIR}/perception_link/vo/include
+         ${PROJECT_SOURCE_DIR}/perception_link/aicp/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(legato_config
   PUBLIC legato_estimator_headers

@@ -64,12 +64,57 @@ void read_vo(const MapReader& m, PerceptionConfig& c) {
     m.fail_at("keyframe_min_inliers", "must be at least min_inliers");
 }
 
+bool boolean_or(const MapReader& m, std::string_view key, bool fallback) {
+  const auto v = m.find(key);
+  if (!v) return fallback;
+  const std::string s = v->string();
+  if (s != "true" && s != "false") v->fail("must be true or false");
+  return s == "true";
+}
+
+void read_aicp(const MapReader& m, aicp::AicpParams& p) {
+  p.min_range_m = m.number_or("min_range_m", p.min_range_m, Bound::kNonNegative);
+  p.max_range_m = m.number_or("max_range_m", p.max_range_m, Bound::kPositive);
+  if (p.max_range_m <= p.min_range_m) m.fail_at("max_range_m", "must be above min_range_m");
+  p.voxel_leaf_m = m.number_or("voxel_leaf_m", p.voxel_leaf_m, Bound::kPositive);
+  if (p.voxel_leaf_m < 0.005 || p.voxel_leaf_m > 2.0)
+    m.fail_at("voxel_leaf_m", "must be in [0.005, 2] m");
+  p.normal_neighbours = whole(m, "normal_neighbours", p.normal_neighbours, 5, 100);
+  p.min_points = whole(m, "min_points", p.min_points, 10, 1000000);
+  p.max_reading_points = whole(m, "max_reading_points", p.max_reading_points, 100, 10000000);
+  p.max_correspondence_m =
+      m.number_or("max_correspondence_m", p.max_correspondence_m, Bound::kPositive);
+  p.max_iterations = whole(m, "max_iterations", p.max_iterations, 1, 1000);
+  p.converged_translation_m =
+      m.number_or("converged_translation_m", p.converged_translation_m, Bound::kPositive);
+  p.converged_rotation_rad =
+      m.number_or("converged_rotation_rad", p.converged_rotation_rad, Bound::kPositive);
+  p.trim_min = m.number_or("trim_min", p.trim_min, Bound::kUnitInterval);
+  p.trim_max = m.number_or("trim_max", p.trim_max, Bound::kUnitInterval);
+  if (p.trim_min <= 0.0 || p.trim_max < p.trim_min)
+    m.fail_at("trim_max", "needs 0 < trim_min <= trim_max <= 1");
+  p.alpha_m = m.number_or("alpha_m", p.alpha_m, Bound::kPositive);
+  p.min_constraint = m.number_or("min_constraint", p.min_constraint, Bound::kUnitInterval);
+  p.overlap_cell_m = m.number_or("overlap_cell_m", p.overlap_cell_m, Bound::kPositive);
+  p.reference_update_overlap =
+      m.number_or("reference_update_overlap", p.reference_update_overlap, Bound::kUnitInterval);
+  p.reference_update_on_refusal =
+      boolean_or(m, "reference_update_on_refusal", p.reference_update_on_refusal);
+  p.covariance_inflation =
+      m.number_or("covariance_inflation", p.covariance_inflation, Bound::kPositive);
+  p.min_sigma_position_m =
+      m.number_or("min_sigma_position_m", p.min_sigma_position_m, Bound::kPositive);
+  p.min_sigma_rotation_rad =
+      m.number_or("min_sigma_rotation_rad", p.min_sigma_rotation_rad, Bound::kPositive);
+}
+
 PerceptionConfig read_document(const YAML::Node& root, const std::string& file) {
   const Value root_value(file, root, "", root.Mark().is_null() ? 1 : root.Mark().line + 1);
   if (!root.IsMap())
-    root_value.fail("expected a map with the sections 'link', 'vo' and 'camera_in_base', got " +
-                    root_value.describe());
-  const MapReader top = root_value.map({"link", "vo", "camera_in_base"});
+    root_value.fail(
+        "expected a map with the sections 'link', 'vo', 'aicp' and 'camera_in_base', got " +
+        root_value.describe());
+  const MapReader top = root_value.map({"link", "vo", "aicp", "camera_in_base"});
   PerceptionConfig c;
   c.source_file = file;
   c.link = detail::read_link_section(top, file);
@@ -96,6 +141,27 @@ PerceptionConfig read_document(const YAML::Node& root, const std::string& file) 
                                   "min_pixel_sigma",
                                   "covariance_inflation"}),
           c);
+  read_aicp(top.optional_map("aicp", {"min_range_m",
+                                      "max_range_m",
+                                      "voxel_leaf_m",
+                                      "normal_neighbours",
+                                      "min_points",
+                                      "max_reading_points",
+                                      "max_correspondence_m",
+                                      "max_iterations",
+                                      "converged_translation_m",
+                                      "converged_rotation_rad",
+                                      "trim_min",
+                                      "trim_max",
+                                      "alpha_m",
+                                      "min_constraint",
+                                      "overlap_cell_m",
+                                      "reference_update_overlap",
+                                      "reference_update_on_refusal",
+                                      "covariance_inflation",
+                                      "min_sigma_position_m",
+                                      "min_sigma_rotation_rad"}),
+            c.aicp);
   if (auto v = top.find("camera_in_base")) {
     const MapReader pose = v->map({"xyz", "rpy_deg"});
     c.t_base_cam = pose.get("xyz").vec3();

@@ -49,6 +49,28 @@ TEST(PerceptionConfig, DefaultsWithoutSections) {
   EXPECT_DOUBLE_EQ(d.vo.depth_noise_k, 0.01);
 }
 
+TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
+  const PerceptionConfig d = load_perception_config_from_string("vo: {}\n", "p.yaml");
+  EXPECT_DOUBLE_EQ(d.aicp.voxel_leaf_m, aicp::AicpParams{}.voxel_leaf_m);
+  EXPECT_TRUE(d.aicp.reference_update_on_refusal);
+  const PerceptionConfig c = load_perception_config_from_string(
+      "aicp:\n  voxel_leaf_m: 0.12\n  alpha_m: 0.015\n  trim_min: 0.3\n"
+      "  reference_update_on_refusal: false\n  max_iterations: 30\n",
+      "p.yaml");
+  EXPECT_DOUBLE_EQ(c.aicp.voxel_leaf_m, 0.12);
+  EXPECT_DOUBLE_EQ(c.aicp.alpha_m, 0.015);
+  EXPECT_DOUBLE_EQ(c.aicp.trim_min, 0.3);
+  EXPECT_FALSE(c.aicp.reference_update_on_refusal);
+  EXPECT_EQ(c.aicp.max_iterations, 30);
+  const std::string bool_error = load_error("aicp:\n  reference_update_on_refusal: 1\n");
+  EXPECT_NE(bool_error.find("p.yaml:2: aicp.reference_update_on_refusal: must be true or false"),
+            std::string::npos)
+      << bool_error;
+  EXPECT_NE(load_error("aicp:\n  min_range_m: 20\n").find("aicp.max_range_m"), std::string::npos);
+  EXPECT_NE(load_error("aicp:\n  trim_min: 0.8\n").find("aicp.trim_max"), std::string::npos);
+  EXPECT_NE(load_error("aicp:\n  voxel: 0.1\n").find("voxel"), std::string::npos);
+}
+
 TEST(PerceptionConfig, MistakesNameTheirLineAndKey) {
   EXPECT_NE(load_error("vo:\n  window_s: 40\n").find("p.yaml:2: vo.window_s: must be in [1, 9] s"),
             std::string::npos)

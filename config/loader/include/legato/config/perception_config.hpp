@@ -1,8 +1,9 @@
 #pragma once
 // legato-perception's config file (docs/config.md, "The perception computer"): its end of the
-// link, the VO's tuning, and optionally the camera's mounting on the base.
+// link, the VO's tuning, AICP's tuning, and optionally the camera's mounting on the base.
 #include <string>
 
+#include "legato/aicp/aicp_params.hpp"
 #include "legato/config/load_config.hpp"
 #include "legato/estimator/types.hpp"
 #include "legato/link/link_config.hpp"
@@ -14,6 +15,7 @@ struct PerceptionConfig {
   std::string source_file;
   link::LinkConfig link;  // source_id 2 unless set (legato's is 1)
   vo::VoParams vo;
+  aicp::AicpParams aicp;
   /// vo.depth_noise_k and vo.max_feature_depth_m were not set: take the image source's.
   bool depth_noise_from_source = true;
   bool max_depth_from_source = true;
