@@ -1,32 +1,47 @@
 // legato-perception: the perception computer's program (paper §V). It reads grey + depth images,
 // runs the visual odometry, and sends each N-frame window (eq. 6) to legato over the
-// authenticated link, taking legato's state stream as the VO's motion prior. The source is a
-// recorded sequence (replayed on this computer's clock) or the simulator's live camera stream
-// (`legato-sim play --camera-stream DIR`: its times are on CLOCK_MONOTONIC already).
+// authenticated link, taking legato's state stream as the VO's motion prior. With --lidar it
+// also runs AICP (§V-C) on a thread of its own: the spinning LIDAR's lines placed with legato's
+// state stream, each half-revolution aligned, and each aligned sweep sent as an AICP pose. A
+// source is a recorded dataset (replayed on this computer's clock) or the simulator's live
+// stream (`legato-sim play --camera-stream DIR --lidar-stream DIR2`: its times are on
+// CLOCK_MONOTONIC already).
 //
-//   legato-perception --source DIR [--layout legato|euroc|kitti|tum] [--config FILE]
-//                     [--out windows.csv] [--log frames.csv] [--pace realtime|fast] [--no-link]
+//   legato-perception [--source DIR] [--layout legato|euroc|kitti|tum] [--lidar DIR]
+//                     [--config FILE] [--out windows.csv] [--log frames.csv]
+//                     [--aicp-out sweeps.csv] [--poses FILE] [--pace realtime|fast] [--no-link]
 //                     [--stream-timeout S]
 //
-// A frame that cannot be used (missing or corrupt file, wrong size, empty depth) is refused with
-// a message and counted; the program keeps going. Exit codes: 0 done, 1 usage, 2 config or
-// source error, 5 link error (the port cannot be bound).
+// --poses (with --no-link): the base poses the LIDAR lines are placed with come from a CSV file
+// (time_ns, x, y, z, qw, qx, qy, qz; a dataset's ground_truth.csv) instead of the state stream.
+// A frame that cannot be used (missing or corrupt file, wrong size, empty depth) or a LIDAR line
+// that cannot (wrong beam count, times going back) is refused with a message and counted; the
+// program keeps going. Exit codes: 0 done, 1 usage, 2 config or source error, 5 link error (the
+// port cannot be bound).
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <pthread.h>
+#include <sched.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "legato/aicp/lidar_dataset.hpp"
 #include "legato/config/perception_config.hpp"
 #include "legato/link/key_file.hpp"
 #include "legato/link/link_endpoint.hpp"
+#include "legato/perception/lidar_aicp_loop.hpp"
+#include "legato/perception/pose_track.hpp"
 #include "legato/perception/state_prior_buffer.hpp"
 #include "legato/perception/vo_wire.hpp"
 #include "legato/vo/frame_source.hpp"
@@ -44,7 +59,7 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int /*sig*/) { g_stop.store(true); }
 
 struct Args {
-  std::string source, layout, config, out, log;
+  std::string source, layout, config, out, log, lidar, aicp_out, poses;
   bool realtime = false;
   bool pace_given = false;
   bool no_link = false;
@@ -54,9 +69,11 @@ struct Args {
 void usage() {
   std::fprintf(
       stderr,
-      "usage: legato-perception --source DIR [--layout legato|euroc|kitti|tum]\n"
+      "usage: legato-perception [--source DIR] [--layout legato|euroc|kitti|tum] [--lidar DIR]\n"
       "                         [--config FILE] [--out windows.csv] [--log frames.csv]\n"
-      "                         [--pace realtime|fast] [--no-link] [--stream-timeout S]\n");
+      "                         [--aicp-out sweeps.csv] [--poses FILE] [--pace realtime|fast]\n"
+      "                         [--no-link] [--stream-timeout S]\n"
+      "       (at least one of --source and --lidar; --poses needs --no-link)\n");
 }
 
 bool parse(int argc, char** argv, Args& a) {
@@ -78,6 +95,12 @@ bool parse(int argc, char** argv, Args& a) {
       if (!value(a.out)) return false;
     } else if (k == "--log") {
       if (!value(a.log)) return false;
+    } else if (k == "--lidar") {
+      if (!value(a.lidar)) return false;
+    } else if (k == "--aicp-out") {
+      if (!value(a.aicp_out)) return false;
+    } else if (k == "--poses") {
+      if (!value(a.poses)) return false;
     } else if (k == "--pace") {
       if (!value(pace) || (pace != "realtime" && pace != "fast")) return false;
       a.realtime = pace == "realtime";
@@ -94,7 +117,8 @@ bool parse(int argc, char** argv, Args& a) {
       return false;
     }
   }
-  return !a.source.empty();
+  if (!a.poses.empty() && !a.no_link) return false;
+  return !a.source.empty() || !a.lidar.empty();
 }
 
 std::int64_t monotonic_ns() {
@@ -136,6 +160,48 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
+/// A file for writing, or a message and null.
+File open_output(const std::string& path) {
+  File f(std::fopen(path.c_str(), "w"));
+  if (!f)
+    std::fprintf(stderr, "legato-perception: cannot write %s: %s\n", path.c_str(),
+                 std::strerror(errno));
+  return f;
+}
+
+/// The AICP thread under a real-time policy (legato-perception started with chrt): one priority
+/// below the VO's. A sweep's alignment takes a few hundred ms every 3 s, the VO has a frame every
+/// 100-200 ms: on a computer with fewer cores than threads the frames go first. Under SCHED_OTHER
+/// nothing changes.
+void below_the_vo() {
+  int policy = 0;
+  sched_param p{};
+  if (pthread_getschedparam(pthread_self(), &policy, &p) != 0) return;
+  if ((policy != SCHED_FIFO && policy != SCHED_RR) || p.sched_priority <= 1) return;
+  p.sched_priority -= 1;
+  if (pthread_setschedparam(pthread_self(), policy, &p) != 0)
+    std::fprintf(stderr, "legato-perception: could not lower the AICP thread's priority\n");
+}
+
+/// A recording's times moved onto this computer's monotonic clock, the same shift for the
+/// camera and the LIDAR: the first item to ask fixes it (its time is "now").
+class RecordingClock {
+ public:
+  std::int64_t offset_for(std::int64_t t_ns) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!set_) {
+      offset_ns_ = monotonic_ns() - t_ns;
+      set_ = true;
+    }
+    return offset_ns_;
+  }
+
+ private:
+  std::mutex mutex_;
+  bool set_ = false;
+  std::int64_t offset_ns_ = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -154,26 +220,43 @@ int main(int argc, char** argv) {
     }
   }
   std::string error;
-  std::unique_ptr<vo::FrameSource> source = vo::open_frame_source(args.source, args.layout, error);
-  if (!source) {
+  std::unique_ptr<vo::FrameSource> source;
+  if (!args.source.empty()) {
+    source = vo::open_frame_source(args.source, args.layout, error);
+    if (!source) {
+      std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
+      return kExitSource;
+    }
+    const vo::SourceInfo& info = source->info();
+    source->set_stop_flag(&g_stop);
+    source->set_idle_timeout(args.stream_timeout_s);
+    if (info.live) {
+      std::printf("legato-perception: live %s stream %s, %dx%d, fx %.1f\n", info.layout.c_str(),
+                  args.source.c_str(), info.camera.width, info.camera.height, info.camera.fx);
+    } else {
+      std::printf("legato-perception: %s sequence %s, %zu frames, %dx%d, fx %.1f\n",
+                  info.layout.c_str(), args.source.c_str(), info.frames, info.camera.width,
+                  info.camera.height, info.camera.fx);
+    }
+  }
+  std::unique_ptr<aicp::LidarDatasetReader> lidar;
+  if (!args.lidar.empty()) {
+    lidar = aicp::LidarDatasetReader::open(args.lidar, error);
+    if (!lidar) {
+      std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
+      return kExitSource;
+    }
+    lidar->set_stop_flag(&g_stop);
+    lidar->set_idle_timeout(args.stream_timeout_s);
+    const aicp::LidarDatasetInfo& li = lidar->info();
+    std::printf("legato-perception: %s %s, %d beams, %.0f Hz lines, spindle %.1f rpm\n",
+                li.live ? "live LIDAR stream" : "LIDAR of the dataset", args.lidar.c_str(),
+                li.geometry.beams, li.scan_rate_hz, li.spindle_rpm);
+  }
+  perception::PoseTrack pose_file;
+  if (!args.poses.empty() && !pose_file.load(args.poses, error)) {
     std::fprintf(stderr, "legato-perception: %s\n", error.c_str());
     return kExitSource;
-  }
-  const vo::SourceInfo& info = source->info();
-  vo::VoParams params = cfg.vo;
-  if (cfg.depth_noise_from_source) params.depth_noise_k = info.depth_noise_k;
-  if (cfg.max_depth_from_source) params.max_feature_depth_m = info.max_depth_m;
-  vo::CameraMounting mounting = info.mounting;
-  if (cfg.has_mounting) mounting = {cfg.R_base_cam, cfg.t_base_cam};
-  source->set_stop_flag(&g_stop);
-  source->set_idle_timeout(args.stream_timeout_s);
-  if (info.live) {
-    std::printf("legato-perception: live %s stream %s, %dx%d, fx %.1f\n", info.layout.c_str(),
-                args.source.c_str(), info.camera.width, info.camera.height, info.camera.fx);
-  } else {
-    std::printf("legato-perception: %s sequence %s, %zu frames, %dx%d, fx %.1f\n",
-                info.layout.c_str(), args.source.c_str(), info.frames, info.camera.width,
-                info.camera.height, info.camera.fx);
   }
   std::fflush(stdout);
 
@@ -198,43 +281,91 @@ int main(int argc, char** argv) {
     endpoint->start();
     if (!args.pace_given) args.realtime = true;  // the times must be now-ish for legato
   }
+  if (lidar && !endpoint && args.poses.empty()) {
+    std::fprintf(stderr,
+                 "legato-perception: --lidar needs the base poses to place its lines with: "
+                 "legato's state stream (the link: not with --no-link or link.enabled false) or "
+                 "--poses FILE\n");
+    return kExitUsage;
+  }
 
-  File out, log;
-  if (!args.out.empty()) {
-    out.reset(std::fopen(args.out.c_str(), "w"));
-    if (!out) {
-      std::fprintf(stderr, "legato-perception: cannot write %s: %s\n", args.out.c_str(),
-                   std::strerror(errno));
-      return kExitSource;
-    }
-    std::fprintf(out.get(),
-                 "t_start_ns,t_end_ns,tx,ty,tz,qw,qx,qy,qz,inliers,reprojection_px,sigma_tx,"
-                 "sigma_ty,sigma_tz,correction_id\n");
-  }
-  if (!args.log.empty()) {
-    log.reset(std::fopen(args.log.c_str(), "w"));
-    if (!log) {
-      std::fprintf(stderr, "legato-perception: cannot write %s: %s\n", args.log.c_str(),
-                   std::strerror(errno));
-      return kExitSource;
-    }
-    std::fprintf(log.get(), "capture_ns,outcome,features,matches,inliers,reprojection_px,ms\n");
-  }
+  File out, log, sweeps;
+  if (!args.out.empty() && !(out = open_output(args.out))) return kExitSource;
+  if (!args.log.empty() && !(log = open_output(args.log))) return kExitSource;
+  if (!args.aicp_out.empty() && !(sweeps = open_output(args.aicp_out))) return kExitSource;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  vo::VisualOdometry odometry(info.camera, mounting, params);
-  std::uint32_t next_id = perception::first_correction_id();
+  // The link's correction queue has one producer: the VO and the AICP thread take turns.
+  std::mutex send_mutex;
+  auto send = [&](const wire::Message& m) {
+    const std::lock_guard<std::mutex> lock(send_mutex);
+    return endpoint->send_correction(m);
+  };
+  RecordingClock recording_clock;
+
+  // AICP: on a thread of its own when the VO runs too.
+  std::unique_ptr<perception::LidarAicpLoop> aicp_loop;
+  std::thread aicp_thread;
+  if (lidar) {
+    perception::LidarAicpHooks hooks;
+    if (!lidar->info().live && (args.realtime || endpoint))
+      hooks.offset_for = [&](std::int64_t t) { return recording_clock.offset_for(t); };
+    if (endpoint) {
+      hooks.pose_at = [&states](std::int64_t t, Mat3& R, Vec3& p) {
+        vo::BasePosePrior prior;
+        if (!states.pose_at(t, prior)) return false;
+        R = prior.q_w_b.toRotationMatrix();
+        p = prior.p_w_b;
+        return true;
+      };
+      hooks.covered_until = [&states] { return states.latest_ns(); };
+      hooks.send = [&](const wire::AicpPose& m) { return send(wire::Message{m}); };
+    } else {
+      hooks.pose_at = [&pose_file](std::int64_t t, Mat3& R, Vec3& p) {
+        return pose_file.pose_at(t, R, p);
+      };
+    }
+    hooks.realtime = args.realtime;
+    aicp_loop = std::make_unique<perception::LidarAicpLoop>(*lidar, cfg.aicp, std::move(hooks),
+                                                            sweeps.get());
+    if (source) {
+      aicp_thread = std::thread([&] {
+        below_the_vo();
+        aicp_loop->run(g_stop);
+      });
+    }
+  }
+
   std::uint64_t read = 0, skipped = 0, refused = 0, windows = 0, sent = 0, send_full = 0,
                 with_prior = 0, withheld = 0;
   std::vector<double> ms;
-  // Recorded times are moved onto this computer's monotonic clock: the first frame is "now"
-  // (a live stream's are on it already).
+  std::optional<vo::VisualOdometry> odometry;
+  if (source) {
+    const vo::SourceInfo& info = source->info();
+    vo::VoParams params = cfg.vo;
+    if (cfg.depth_noise_from_source) params.depth_noise_k = info.depth_noise_k;
+    if (cfg.max_depth_from_source) params.max_feature_depth_m = info.max_depth_m;
+    vo::CameraMounting mounting = info.mounting;
+    if (cfg.has_mounting) mounting = {cfg.R_base_cam, cfg.t_base_cam};
+    odometry.emplace(info.camera, mounting, params);
+    if (out) {
+      std::fprintf(out.get(),
+                   "t_start_ns,t_end_ns,tx,ty,tz,qw,qx,qy,qz,inliers,reprojection_px,sigma_tx,"
+                   "sigma_ty,sigma_tz,correction_id\n");
+    }
+    if (log)
+      std::fprintf(log.get(), "capture_ns,outcome,features,matches,inliers,reprojection_px,ms\n");
+  }
+  std::uint32_t next_id = perception::first_correction_id();
+  // Recorded times are moved onto this computer's monotonic clock (a live stream's are on it
+  // already).
   std::int64_t offset_ns = 0;
   bool have_offset = false;
   vo::FrameOutcome last_failure = vo::FrameOutcome::kTracked;
   vo::SourceFrame frame;
-  while (!g_stop.load()) {
+  while (source && !g_stop.load()) {
+    const vo::SourceInfo& info = source->info();
     vo::ReadResult res = vo::ReadResult::kSkipped;
     error.clear();
     try {
@@ -254,7 +385,9 @@ int main(int argc, char** argv) {
     ++read;
     if (!have_offset) {
       // A live stream is on this clock already, and arrives in real time by itself.
-      offset_ns = !info.live && (args.realtime || endpoint) ? monotonic_ns() - frame.capture_ns : 0;
+      offset_ns = !info.live && (args.realtime || endpoint)
+                      ? recording_clock.offset_for(frame.capture_ns)
+                      : 0;
       have_offset = true;
     }
     if (args.realtime && !info.live) {
@@ -278,8 +411,8 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     vo::FrameReport r;
     try {
-      r = odometry.process(frame.capture_ns, frame.grey, frame.depth, has_prior ? &prior : nullptr,
-                           m);
+      r = odometry->process(frame.capture_ns, frame.grey, frame.depth, has_prior ? &prior : nullptr,
+                            m);
     } catch (const cv::Exception& e) {  // not expected: the VO checks its input first
       ++refused;
       std::fprintf(stderr, "legato-perception: frame %s refused: OpenCV: %s\n", frame.name.c_str(),
@@ -322,7 +455,7 @@ int main(int argc, char** argv) {
                    "was running\n",
                    id);
     } else if (endpoint) {
-      if (endpoint->send_correction(perception::to_vo_motion(*m, id, offset_ns)))
+      if (send(wire::Message{perception::to_vo_motion(*m, id, offset_ns)}))
         ++sent;
       else
         ++send_full;
@@ -337,8 +470,13 @@ int main(int argc, char** argv) {
                    std::sqrt(m->covariance(1, 1)), std::sqrt(m->covariance(2, 2)), id);
     }
   }
+  if (aicp_thread.joinable()) {
+    aicp_thread.join();
+  } else if (aicp_loop) {
+    aicp_loop->run(g_stop);
+  }
   if (endpoint) {
-    // Let the last windows be acknowledged (the link resends for up to resend_timeout).
+    // Let the last corrections be acknowledged (the link resends for up to resend_timeout).
     const auto until = std::chrono::steady_clock::now() +
                        std::chrono::duration<double>(cfg.link.resend_timeout_s + 0.2);
     while (endpoint->corrections_in_flight() > 0 && std::chrono::steady_clock::now() < until &&
@@ -348,32 +486,38 @@ int main(int argc, char** argv) {
   }
 
   // Summary.
-  const vo::VoCounters& c = odometry.counters();
-  std::printf("frames read %llu, skipped %llu (unreadable), refused %llu (bad input)\n",
-              static_cast<unsigned long long>(read), static_cast<unsigned long long>(skipped),
-              static_cast<unsigned long long>(refused));
-  if (info.live) {
-    std::printf("frames dropped %llu (a newer frame was waiting: the VO fell behind the stream)\n",
-                static_cast<unsigned long long>(source->dropped()));
+  if (source) {
+    const vo::VoCounters& c = odometry->counters();
+    std::printf("frames read %llu, skipped %llu (unreadable), refused %llu (bad input)\n",
+                static_cast<unsigned long long>(read), static_cast<unsigned long long>(skipped),
+                static_cast<unsigned long long>(refused));
+    if (source->info().live) {
+      std::printf(
+          "frames dropped %llu (a newer frame was waiting: the VO fell behind the stream)\n",
+          static_cast<unsigned long long>(source->dropped()));
+    }
+    std::printf("vo: windows %llu, key frames %llu, resets %llu\n",
+                static_cast<unsigned long long>(windows),
+                static_cast<unsigned long long>(c.keyframes),
+                static_cast<unsigned long long>(c.resets));
+    for (std::size_t i = 0; i < vo::kFrameOutcomeCount; ++i) {
+      if (c.outcomes[i] != 0)
+        std::printf("vo outcome %s %llu\n", vo::outcome_name(static_cast<vo::FrameOutcome>(i)),
+                    static_cast<unsigned long long>(c.outcomes[i]));
+    }
+    if (!ms.empty()) {
+      std::sort(ms.begin(), ms.end());
+      std::printf("vo ms per frame: median %.2f, p95 %.2f, max %.2f\n", ms[ms.size() / 2],
+                  ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back());
+    }
   }
-  std::printf(
-      "vo: windows %llu, key frames %llu, resets %llu\n", static_cast<unsigned long long>(windows),
-      static_cast<unsigned long long>(c.keyframes), static_cast<unsigned long long>(c.resets));
-  for (std::size_t i = 0; i < vo::kFrameOutcomeCount; ++i) {
-    if (c.outcomes[i] != 0)
-      std::printf("vo outcome %s %llu\n", vo::outcome_name(static_cast<vo::FrameOutcome>(i)),
-                  static_cast<unsigned long long>(c.outcomes[i]));
-  }
-  if (!ms.empty()) {
-    std::sort(ms.begin(), ms.end());
-    std::printf("vo ms per frame: median %.2f, p95 %.2f, max %.2f\n", ms[ms.size() / 2],
-                ms[std::min(ms.size() - 1, ms.size() * 95 / 100)], ms.back());
-  }
+  if (aicp_loop) aicp_loop->print_summary(stdout);
   if (endpoint) {
     const link::LinkStatistics& s = endpoint->statistics();
     std::printf(
         "link: windows sent %llu, withheld %llu (before legato ran), queue full %llu, "
-        "acknowledged %llu, expired %llu, states received %llu, frames with a state prior %llu\n",
+        "corrections acknowledged %llu, expired %llu, states received %llu, frames with a state "
+        "prior %llu\n",
         static_cast<unsigned long long>(sent), static_cast<unsigned long long>(withheld),
         static_cast<unsigned long long>(send_full),
         static_cast<unsigned long long>(s.corrections_acked.load()),

@@ -70,7 +70,7 @@ struct AicpPose {
   Covariance6 covariance{};
 };
 enum AicpStatus : std::uint8_t {
-  kAicpReferenceUpdated = 1U << 0,  // the reference cloud was replaced after this alignment
+  kAicpReferenceUpdated = 1U << 0,  // the reference was replaced for this alignment (forced update)
   kAicpStatusKnownBits = 0x01U,
 };
 
