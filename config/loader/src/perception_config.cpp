@@ -100,6 +100,7 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
       m.number_or("reference_update_overlap", p.reference_update_overlap, Bound::kUnitInterval);
   p.reference_update_on_refusal =
       boolean_or(m, "reference_update_on_refusal", p.reference_update_on_refusal);
+  p.place_with_odometry = boolean_or(m, "place_with_odometry", p.place_with_odometry);
   p.covariance_inflation =
       m.number_or("covariance_inflation", p.covariance_inflation, Bound::kPositive);
   p.min_sigma_position_m =
@@ -158,6 +159,7 @@ PerceptionConfig read_document(const YAML::Node& root, const std::string& file) 
                                       "overlap_cell_m",
                                       "reference_update_overlap",
                                       "reference_update_on_refusal",
+                                      "place_with_odometry",
                                       "covariance_inflation",
                                       "min_sigma_position_m",
                                       "min_sigma_rotation_rad"}),

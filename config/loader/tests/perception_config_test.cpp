@@ -55,13 +55,16 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
   EXPECT_TRUE(d.aicp.reference_update_on_refusal);
   const PerceptionConfig c = load_perception_config_from_string(
       "aicp:\n  voxel_leaf_m: 0.12\n  alpha_m: 0.015\n  trim_min: 0.3\n"
-      "  reference_update_on_refusal: false\n  max_iterations: 30\n",
+      "  reference_update_on_refusal: false\n  max_iterations: 30\n"
+      "  place_with_odometry: false\n",
       "p.yaml");
   EXPECT_DOUBLE_EQ(c.aicp.voxel_leaf_m, 0.12);
   EXPECT_DOUBLE_EQ(c.aicp.alpha_m, 0.015);
   EXPECT_DOUBLE_EQ(c.aicp.trim_min, 0.3);
   EXPECT_FALSE(c.aicp.reference_update_on_refusal);
   EXPECT_EQ(c.aicp.max_iterations, 30);
+  EXPECT_FALSE(c.aicp.place_with_odometry);
+  EXPECT_TRUE(d.aicp.place_with_odometry);
   const std::string bool_error = load_error("aicp:\n  reference_update_on_refusal: 1\n");
   EXPECT_NE(bool_error.find("p.yaml:2: aicp.reference_update_on_refusal: must be true or false"),
             std::string::npos)

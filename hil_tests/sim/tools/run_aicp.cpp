@@ -7,43 +7,37 @@
 namespace legato::tools {
 
 RunAicp::RunAicp(const aicp::LidarGeometry& geometry, const aicp::AicpParams& params)
-    : accumulator_(geometry, params), registrar_(geometry, params) {}
+    : params_(params), accumulator_(geometry, params), registrar_(geometry, params) {}
 
 void RunAicp::record_state(const BaseStateEstimate& e) {
-  poses_.push_back({e.time_ns, e.orientation, e.position});
-  // A line spans 18.75 ms and is added one scan period (25 ms) after it starts.
-  while (poses_.size() > 200) poses_.pop_front();
-}
-
-bool RunAicp::pose_at(std::int64_t t_ns, Mat3& R_w_b, Vec3& p_w_b) const {
-  if (poses_.empty() || t_ns < poses_.front().t_ns || t_ns > poses_.back().t_ns) return false;
-  // The first state at or after t, and the one before it (the states are 1 ms apart).
-  std::size_t j = poses_.size() - 1;
-  while (j > 0 && poses_[j - 1].t_ns >= t_ns) --j;
-  if (j == 0 || poses_[j].t_ns == t_ns) {
-    R_w_b = poses_[j].q.toRotationMatrix();
-    p_w_b = poses_[j].p;
-    return true;
-  }
-  const Pose& a = poses_[j - 1];
-  const Pose& b = poses_[j];
-  const double f = static_cast<double>(t_ns - a.t_ns) / static_cast<double>(b.t_ns - a.t_ns);
-  R_w_b = a.q.slerp(f, b.q).toRotationMatrix();
-  p_w_b = a.p + f * (b.p - a.p);
-  return true;
+  track_.push(e.time_ns, e.orientation, e.position, e.velocity);
 }
 
 std::optional<Correction> RunAicp::add_line(const aicp::LineScan& line) {
   ++stats_.lines;
   std::string why;
+  // The published pose, or (place_with_odometry) the odometry position with it.
   const aicp::PoseLookup lookup = [this](std::int64_t t, Mat3& R, Vec3& p) {
-    return pose_at(t, R, p);
+    if (!track_.odometry_at(t, R, p)) return false;
+    if (params_.place_with_odometry) return true;
+    Vec3 offset;
+    if (!track_.world_offset_at(t, offset)) return false;
+    p += offset;
+    return true;
   };
   const aicp::LineResult lr = accumulator_.add(line, lookup, why);
   if (lr == aicp::LineResult::kNoPose) ++stats_.lines_without_pose;
   if (lr != aicp::LineResult::kCompleted) return std::nullopt;
   ++stats_.sweeps;
-  const aicp::Reading reading = accumulator_.take();
+  aicp::Reading reading = accumulator_.take();
+  if (params_.place_with_odometry) {
+    Vec3 offset;
+    if (!track_.world_offset_at(reading.end_ns, offset)) {
+      ++stats_.lines_without_pose;
+      return std::nullopt;
+    }
+    aicp::translate(reading, offset);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const aicp::AicpResult res = registrar_.process(reading);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

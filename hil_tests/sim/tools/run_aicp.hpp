@@ -1,14 +1,15 @@
 #pragma once
 // AICP in a legato-sim run (IMU-LO-AICP, IMU-LO-VO-AICP): the spinning LIDAR's line scans are
 // accumulated over a spindle half-revolution with the run's own online estimate (what the state
-// stream would carry to the perception computer), aligned by AICP (perception_link/aicp), and an
-// aligned sweep becomes an AICP correction: the base pose in the estimator's world at the end of
-// the sweep, with its covariance (paper §V-C).
+// stream would carry to the perception computer; with place_with_odometry its velocity
+// integrated, moved into the world by the published pose at the sweep's end), aligned by AICP
+// (perception_link/aicp), and an aligned sweep becomes an AICP correction: the base pose in the
+// estimator's world at the end of the sweep, with its covariance (paper §V-C).
 #include <cstdint>
-#include <deque>
 #include <optional>
 
 #include "legato/aicp/aicp_registrar.hpp"
+#include "legato/aicp/odometry_track.hpp"
 #include "legato/aicp/scan_accumulator.hpp"
 #include "legato/estimator/correction.hpp"
 #include "legato/estimator/estimator.hpp"
@@ -49,14 +50,8 @@ class RunAicp {
   [[nodiscard]] AicpRunStatistics statistics() const;
 
  private:
-  bool pose_at(std::int64_t t_ns, Mat3& R_w_b, Vec3& p_w_b) const;
-
-  struct Pose {
-    std::int64_t t_ns;
-    Quat q;
-    Vec3 p;
-  };
-  std::deque<Pose> poses_;  // the last ~0.2 s of published states
+  aicp::AicpParams params_;
+  aicp::OdometryTrack track_;  // the published states, and their velocity integrated
   aicp::ScanAccumulator accumulator_;
   aicp::AicpRegistrar registrar_;
   AicpRunStatistics stats_;

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <thread>
 
+#include "legato/aicp/odometry_track.hpp"
 #include "legato/perception/aicp_wire.hpp"
 #include "legato/perception/vo_wire.hpp"
 
@@ -112,7 +113,17 @@ void LidarAicpLoop::run(const std::atomic<bool>& stop) {
 
 void LidarAicpLoop::process_sweep() {
   ++counters_.sweeps;
-  const aicp::Reading reading = accumulator_.take();
+  aicp::Reading reading = accumulator_.take();
+  if (hooks_.world_offset_at) {
+    Vec3 offset;
+    if (!hooks_.world_offset_at(reading.end_ns, offset)) {
+      std::fprintf(stderr,
+                   "legato-perception: sweep %llu not aligned: no published pose at its end\n",
+                   ull(counters_.sweeps));
+      return;
+    }
+    aicp::translate(reading, offset);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const aicp::AicpResult res = registrar_.process(reading);
   const double ms =

@@ -18,12 +18,12 @@
 // that cannot (wrong beam count, times going back) is refused with a message and counted; the
 // program keeps going. Exit codes: 0 done, 1 usage, 2 config or source error, 5 link error (the
 // port cannot be bound).
-#include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "legato/aicp/lidar_dataset.hpp"
+#include "legato/aicp/odometry_track.hpp"
 #include "legato/config/perception_config.hpp"
 #include "legato/link/key_file.hpp"
 #include "legato/link/link_endpoint.hpp"
@@ -142,15 +143,24 @@ std::string describe_bad_frame(const vo::SourceFrame& f, const vo::PinholeCamera
   return "its capture time is not after the key frame's";
 }
 
-/// Takes the state stream for the VO prior; legato-perception accepts no corrections.
+/// Takes the state stream for the VO prior and for placing LIDAR lines; legato-perception
+/// accepts no corrections.
 class PerceptionHandlers final : public link::LinkHandlers {
  public:
-  explicit PerceptionHandlers(perception::StatePriorBuffer& b) : buffer_(b) {}
+  PerceptionHandlers(perception::StatePriorBuffer& b, aicp::OdometryTrack& t)
+      : buffer_(b), track_(t) {}
   bool on_correction(const wire::Message& /*correction*/) override { return true; }
-  void on_state(const wire::StateStream& s) override { buffer_.push(s); }
+  void on_state(const wire::StateStream& s) override {
+    buffer_.push(s);
+    if (s.status != 1U) return;  // the estimator is not running yet: no pose to give
+    track_.push(s.time_ns, Quat(s.rotation[0], s.rotation[1], s.rotation[2], s.rotation[3]),
+                Vec3(s.position[0], s.position[1], s.position[2]),
+                Vec3(s.velocity[0], s.velocity[1], s.velocity[2]));
+  }
 
  private:
   perception::StatePriorBuffer& buffer_;
+  aicp::OdometryTrack& track_;
 };
 
 struct FileCloser {
@@ -261,7 +271,8 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   perception::StatePriorBuffer states;
-  PerceptionHandlers handlers(states);
+  aicp::OdometryTrack track;
+  PerceptionHandlers handlers(states, track);
   std::unique_ptr<link::LinkEndpoint> endpoint;
   if (cfg.link.enabled && !args.no_link) {
     link::Key key{};
@@ -312,14 +323,22 @@ int main(int argc, char** argv) {
     if (!lidar->info().live && (args.realtime || endpoint))
       hooks.offset_for = [&](std::int64_t t) { return recording_clock.offset_for(t); };
     if (endpoint) {
-      hooks.pose_at = [&states](std::int64_t t, Mat3& R, Vec3& p) {
-        vo::BasePosePrior prior;
-        if (!states.pose_at(t, prior)) return false;
-        R = prior.q_w_b.toRotationMatrix();
-        p = prior.p_w_b;
+      // The lines placed with legato's published pose, or its odometry position
+      // (aicp.place_with_odometry: jump-free through corrections; docs/aicp.md).
+      hooks.pose_at = [&track, &cfg](std::int64_t t, Mat3& R, Vec3& p) {
+        if (!track.odometry_at(t, R, p)) return false;
+        if (cfg.aicp.place_with_odometry) return true;
+        Vec3 offset;
+        if (!track.world_offset_at(t, offset)) return false;
+        p += offset;
         return true;
       };
-      hooks.covered_until = [&states] { return states.latest_ns(); };
+      if (cfg.aicp.place_with_odometry) {
+        hooks.world_offset_at = [&track](std::int64_t t, Vec3& offset) {
+          return track.world_offset_at(t, offset);
+        };
+      }
+      hooks.covered_until = [&track] { return track.latest_ns(); };
       hooks.send = [&](const wire::AicpPose& m) { return send(wire::Message{m}); };
     } else {
       hooks.pose_at = [&pose_file](std::int64_t t, Mat3& R, Vec3& p) {

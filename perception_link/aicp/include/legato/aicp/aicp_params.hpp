@@ -39,6 +39,12 @@ struct AicpParams {
   // overlap is still far above 11 %: without this, every sweep there is refused and the
   // estimator drifts until the overlap rule fires.
   bool reference_update_on_refusal = true;
+  // Place a sweep's lines with the odometry position (the published velocity integrated,
+  // OdometryTrack) and move the cloud into the world by the published pose at its end: a
+  // correction applied during the sweep (a VO window, an AICP pose) makes the published position
+  // jump, and lines placed across the jump no longer make one rigid cloud. False: the published
+  // positions themselves.
+  bool place_with_odometry = true;
   // Covariance of an alignment: the ICP's (residual variance times the inverse information),
   // times this, and no smaller than the floors.
   double covariance_inflation = 10.0;

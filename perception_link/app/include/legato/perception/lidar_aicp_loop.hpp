@@ -22,8 +22,12 @@ struct LidarAicpHooks {
   /// The offset onto this computer's clock for a line of the source's clock (0 for a live
   /// stream); called once per line, the first call may fix it.
   std::function<std::int64_t(std::int64_t line_ns)> offset_for;
-  /// The base pose at a time of this computer's clock; false when not covered.
+  /// The base pose at a time of this computer's clock; false when not covered. With
+  /// world_offset_at, its position is the odometry one (aicp::OdometryTrack).
   aicp::PoseLookup pose_at;
+  /// The published position less the odometry one at a time: moves a completed sweep into the
+  /// world. Null: pose_at gives world positions already.
+  std::function<bool(std::int64_t t_ns, Vec3& offset)> world_offset_at;
   /// The latest time the pose source covers (0: nothing yet); null for a pose file.
   std::function<std::int64_t()> covered_until;
   /// Sends an aligned sweep; false when the link's queue is full. Null: no link.
