@@ -6,13 +6,13 @@
 # The whole checkout is shared (not only the build): the guest mounts tmpfs on /tmp and /root,
 # which would hide the test scripts of a checkout that lives there.
 # The PREEMPT_RT run leaves out the two protocol tests whose outcome the kernel cannot change
-# (CANopen decoding, can-utils interop) and the VO one (legato-perception over the link: its
-# outcome rests on the estimator and the link, tested on both kernels by hil_rig_estimate and
-# the net tests); they run on the generic kernel. For CI's time budget.
+# (CANopen decoding, can-utils interop) and the VO and AICP ones (legato-perception over the
+# link: their outcome rests on the estimator and the link, tested on both kernels by
+# hil_rig_estimate and the net tests); they run on the generic kernel. For CI's time budget.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kernels="${HIL_KERNELS:-generic rt}"
-rt_exclude="${HIL_RT_EXCLUDE:-hil_rig_canopen|hil_rig_can_utils|hil_rig_vo}"
+rt_exclude="${HIL_RT_EXCLUDE:-hil_rig_canopen|hil_rig_can_utils|hil_rig_vo|hil_rig_aicp}"
 for k in $kernels; do
   if [ "$k" = rt ]; then ex="$rt_exclude"; else ex='^$'; fi
   hil_tests/vm/run_in_vm.sh --kernel "$k" --share "$PWD" \

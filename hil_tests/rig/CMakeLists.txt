@@ -11,6 +11,13 @@ endforeach()
 if(LEGATO_BUILD_PERCEPTION)
   add_test(NAME hil_rig_vo COMMAND bash ${RIG}/test_vo.sh ${CMAKE_BINARY_DIR}/bin ${RIG_WORK}/vo)
   set_tests_properties(hil_rig_vo PROPERTIES LABELS hil TIMEOUT 600 RUN_SERIAL ON)
+  # AICP from legato-perception, alone and with the VO (the whole system, Table II's last row).
+  foreach(mode aicp vo-aicp)
+    string(REPLACE "-" "_" name ${mode})
+    add_test(NAME hil_rig_${name}
+             COMMAND bash ${RIG}/test_aicp.sh ${CMAKE_BINARY_DIR}/bin ${RIG_WORK}/${name} ${mode})
+    set_tests_properties(hil_rig_${name} PROPERTIES LABELS hil TIMEOUT 900 RUN_SERIAL ON)
+  endforeach()
 endif()
 # legato with its link on, against a perception stand-in: in the one-CPU emulated VM the link's
 # threads and the stand-in starve behind the 500 Hz rig (SCHED_FIFO) and corrections expire

@@ -108,10 +108,11 @@ play() {
 }
 
 # offline CONFIG SECONDS IMU JSON: the same scenario through the estimator offline, same rate;
-# IMU-LO only (the rig plays no camera, and rendering one in the emulated VM would take hours).
+# IMU-LO (or OFFLINE_CONFIGS, one configuration: its JSON is read with json_get) without the
+# camera: rendering one in the emulated VM would take hours.
 offline() {
   "$BIN/legato-sim" run --scenario exp1 --duration "$2" --imu "$3" --config "$1" --rate "$RATE" \
-    --configs imu-lo --json "$4" >/dev/null
+    --configs "${OFFLINE_CONFIGS:-imu-lo}" --json "$4" >/dev/null
 }
 
 # settle: let legato and the reader work off what is queued (the VM is slow) before stopping.
