@@ -5,6 +5,11 @@ JOBS ?= 2
 DEMO_SCENARIO ?= exp1
 DEMO_SECONDS ?= 300
 OUT ?= out/demo
+# Experiment 2 (Table III's logs) after it, with the FOG; the camera smaller and slower than
+# exp1's (rendering 44 minutes of logs at 512 x 512, 10 Hz would take most of an hour).
+# DEMO_LOGS= skips them.
+DEMO_LOGS ?= log1 log2 log3 log4 log5
+LOG_CAMERA ?= --camera-size 256x256 --camera-rate 5
 # Debian's interpreter, where setup.sh installs matplotlib (a pyenv python3 on PATH may lack it).
 PYTHON ?= /usr/bin/python3
 
@@ -21,14 +26,22 @@ build-%:
 
 build: setup build-release
 
-# Experiment 1 (paper §VII-A) for 5 minutes with both IMUs: the table on the terminal, and
-# out/demo/report.md with results.json, trajectories and plots.
+# Experiment 1 (paper §VII-A) for 5 minutes with both IMUs, the four configurations beside
+# Table II: the table on the terminal, and out/demo/report.md with results.json, trajectories and
+# plots. Then Experiment 2: log1..log5 with IMU-LO, IMU-LO-AICP and IMU-LO-VO-AICP, each in
+# out/demo/logN, and their eq. 11 errors beside Fig. 10 in out/demo/fig10.md and fig10.png.
 demo: setup build-release
 	mkdir -p $(OUT)
 	./build/release/bin/legato-sim run --scenario $(DEMO_SCENARIO) --duration $(DEMO_SECONDS) \
 	  --imu both --out $(OUT)
 	$(PYTHON) hil_tests/eval/plot_run.py $(OUT)
-	@echo "make demo: report in $(OUT)/report.md"
+	for log in $(DEMO_LOGS); do \
+	  ./build/release/bin/legato-sim run --scenario $$log --imu fog \
+	    --configs imu-lo,imu-lo-aicp,imu-lo-vo-aicp $(LOG_CAMERA) --out $(OUT)/$$log \
+	  && $(PYTHON) hil_tests/eval/plot_run.py $(OUT)/$$log || exit 1; \
+	done
+	if [ -n "$(DEMO_LOGS)" ]; then $(PYTHON) hil_tests/eval/fig10_table.py $(OUT); fi
+	@echo "make demo: report in $(OUT)/report.md; Experiment 2 in $(OUT)/fig10.md"
 
 test: setup test-release test-asan test-aarch64 test-fuzz test-hil-lint
 	@echo "make test: release, asan, aarch64, fuzz, hil + net (generic + PREEMPT_RT kernels) and lint all passed"

@@ -12,4 +12,9 @@ if(LEGATO_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_plot_run.sh)
   set_tests_properties(eval_plot_run_test PROPERTIES LABELS sim SKIP_RETURN_CODE 77
                        ENVIRONMENT "PYTHON=/usr/bin/python3")
+  # Experiment 2's table beside the paper's Fig. 10 (make demo's logs).
+  add_test(NAME eval_fig10_table_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_fig10_table.sh)
+  set_tests_properties(eval_fig10_table_test PROPERTIES LABELS sim SKIP_RETURN_CODE 77
+                       ENVIRONMENT "PYTHON=/usr/bin/python3")
 endif()
