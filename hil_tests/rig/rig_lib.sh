@@ -115,5 +115,35 @@ offline() {
     --configs "${OFFLINE_CONFIGS:-imu-lo}" --json "$4" >/dev/null
 }
 
+# check_corrections_attached LOGDIR SENT WHAT: legato (the counting build) queued all SENT
+# corrections the perception side sent (WHAT: "VO windows", "corrections"), popped and attached
+# every one, its estimator refused none, the link refused no packet (but for unmapped times
+# before the clock offset), and the RT thread allocated nothing.
+check_corrections_attached() {
+  local out="$1/legato.out" sent="$2" what="$3"
+  local queued popped attached refused allocs
+  queued=$(summary_get "$out" "link corrections_queued")
+  popped=$(sed -n 's/.* \([0-9]*\) corrections popped.*/\1/p' "$out")
+  attached=$(sed -n 's/.* attached \([0-9]*\) refused.*/\1/p' "$out")
+  refused=$(sed -n 's/.*refused(old\/future\/invalid\/dup\/full) \([0-9/]*\).*/\1/p' "$out")
+  [ "$queued" = "$sent" ] || fail "legato queued ${queued:-0} of $sent $what"
+  [ "$popped" = "$queued" ] && [ "$attached" = "$popped" ] \
+    || fail "legato queued $queued $what, popped $popped, attached $attached"
+  [ "$refused" = "0/0/0/0/0" ] || fail "the estimator refused $what (old/future/invalid/dup/full $refused)"
+  if grep "^link refused\." "$out" | grep -vq "refused.unmapped_time"; then
+    fail "the link refused packets: $(grep '^link refused' "$out")"
+  fi
+  allocs=$(summary_get "$out" rt_thread_allocations_after_startup)
+  [ "$allocs" = 0 ] || fail "the RT thread allocated $allocs times with the $what coming in"
+}
+
+# check_replay LOGDIR OUT: `legato replay` of the run reproduces every state bit for bit.
+check_replay() {
+  local ticks
+  ticks=$(sed -n 's/^legato: \([0-9]*\) ticks.*/\1/p' "$1/legato.out")
+  "$BIN/legato" replay "$1" | tee "$2"
+  grep -q "^identical: $ticks of $ticks states" "$2" || fail "the replay differs"
+}
+
 # settle: let legato and the reader work off what is queued (the VM is slow) before stopping.
 settle() { sleep "${SETTLE_S:-2}"; }

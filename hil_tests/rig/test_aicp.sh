@@ -112,24 +112,10 @@ sent=$((aicp_sent + ${vo_sent:-0}))
 [ "$acked" = "$sent" ] && [ "$expired" = 0 ] \
   || fail "$sent corrections sent, $acked acknowledged, $expired expired"
 
-queued=$(summary_get "$WORK/log/legato.out" "link corrections_queued")
-popped=$(sed -n 's/.* \([0-9]*\) corrections popped.*/\1/p' "$WORK/log/legato.out")
-attached=$(sed -n 's/.* attached \([0-9]*\) refused.*/\1/p' "$WORK/log/legato.out")
-refused=$(sed -n 's/.*refused(old\/future\/invalid\/dup\/full) \([0-9/]*\).*/\1/p' "$WORK/log/legato.out")
-[ "$queued" = "$sent" ] || fail "legato queued ${queued:-0} of $sent corrections"
-[ "$popped" = "$queued" ] && [ "$attached" = "$popped" ] \
-  || fail "legato queued $queued corrections, popped $popped, attached $attached"
-[ "$refused" = "0/0/0/0/0" ] || fail "the estimator refused corrections (old/future/invalid/dup/full $refused)"
-if grep "^link refused\." "$WORK/log/legato.out" | grep -vq "refused.unmapped_time"; then
-  fail "the link refused packets: $(grep '^link refused' "$WORK/log/legato.out")"
-fi
-allocs=$(summary_get "$WORK/log/legato.out" rt_thread_allocations_after_startup)
-[ "$allocs" = 0 ] || fail "the RT thread allocated $allocs times with the corrections coming in"
+check_corrections_attached "$WORK/log" "$sent" "corrections"
 note "$MODE: $aligned of $sweeps sweeps aligned and sent, ${vo_sent:-0} VO windows; all $sent acknowledged and attached; 0 RT allocations"
 
-ticks=$(sed -n 's/^legato: \([0-9]*\) ticks.*/\1/p' "$WORK/log/legato.out")
-"$BIN/legato" replay "$WORK/log" | tee "$WORK/replay.out"
-grep -q "^identical: $ticks of $ticks states" "$WORK/replay.out" || fail "the replay differs"
+check_replay "$WORK/log" "$WORK/replay.out"
 
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" \
   --json "$WORK/hil.json"

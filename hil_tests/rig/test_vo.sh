@@ -110,24 +110,10 @@ frames=$(sed -n 's/.*camera stream .*: \([0-9]*\) frames published.*/\1/p' "$WOR
 [ $((with_prior * 10)) -ge $((read_frames * 8)) ] \
   || fail "only $with_prior of $read_frames frames had legato's state as their prior"
 
-queued=$(summary_get "$WORK/log/legato.out" "link corrections_queued")
-popped=$(sed -n 's/.* \([0-9]*\) corrections popped.*/\1/p' "$WORK/log/legato.out")
-attached=$(sed -n 's/.* attached \([0-9]*\) refused.*/\1/p' "$WORK/log/legato.out")
-refused=$(sed -n 's/.*refused(old\/future\/invalid\/dup\/full) \([0-9/]*\).*/\1/p' "$WORK/log/legato.out")
-[ "$queued" = "$sent" ] || fail "legato queued ${queued:-0} of $sent windows"
-[ "$popped" = "$queued" ] && [ "$attached" = "$popped" ] \
-  || fail "legato queued $queued windows, popped $popped, attached $attached"
-[ "$refused" = "0/0/0/0/0" ] || fail "the estimator refused windows (old/future/invalid/dup/full $refused)"
-if grep "^link refused\." "$WORK/log/legato.out" | grep -vq "refused.unmapped_time"; then
-  fail "the link refused packets: $(grep '^link refused' "$WORK/log/legato.out")"
-fi
-allocs=$(summary_get "$WORK/log/legato.out" rt_thread_allocations_after_startup)
-[ "$allocs" = 0 ] || fail "the RT thread allocated $allocs times with the VO windows coming in"
+check_corrections_attached "$WORK/log" "$sent" "VO windows"
 note "$sent VO windows over the link, all acknowledged and attached; $with_prior of $read_frames frames with a state prior; 0 RT allocations"
 
-ticks=$(sed -n 's/^legato: \([0-9]*\) ticks.*/\1/p' "$WORK/log/legato.out")
-"$BIN/legato" replay "$WORK/log" | tee "$WORK/replay.out"
-grep -q "^identical: $ticks of $ticks states" "$WORK/replay.out" || fail "the replay differs"
+check_replay "$WORK/log" "$WORK/replay.out"
 
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" \
   --json "$WORK/hil.json"
