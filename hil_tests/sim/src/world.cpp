@@ -244,24 +244,35 @@ bool World::raycast_floor(const Vec3& o, const Vec3& d, double max_range, double
 bool World::raycast(const Vec3& origin, const Vec3& dir_in, double max_range, RayHit& hit) const {
   const double n = dir_in.norm();
   if (!(n > 0.0)) return false;
-  const Vec3 d = dir_in / n;
+  const Vec3 d_world = dir_in / n;
   double best = max_range;
   bool found = false;
-  // Boxes: slab test.
+  // Boxes: slab test, in the box's own frame when it is turned.
   for (const Box& b : spec_.boxes) {
+    Vec3 o = origin, d = d_world;
+    double c = 1.0, sn = 0.0;
+    if (b.yaw != 0.0) {
+      c = std::cos(b.yaw);
+      sn = std::sin(b.yaw);
+      const Vec3 centre = 0.5 * (b.min + b.max);
+      const Vec3 r = origin - centre;
+      o = centre + Vec3(c * r.x() + sn * r.y(), -sn * r.x() + c * r.y(), r.z());
+      d = Vec3(c * d_world.x() + sn * d_world.y(), -sn * d_world.x() + c * d_world.y(),
+               d_world.z());
+    }
     double t0 = 0.0, t1 = best;
     int axis = -1;
     double sign = 0.0;
     bool miss = false;
     for (int a = 0; a < 3; ++a) {
       if (std::abs(d[a]) < 1e-15) {
-        if (origin[a] < b.min[a] || origin[a] > b.max[a]) {
+        if (o[a] < b.min[a] || o[a] > b.max[a]) {
           miss = true;
           break;
         }
         continue;
       }
-      double ta = (b.min[a] - origin[a]) / d[a], tb = (b.max[a] - origin[a]) / d[a];
+      double ta = (b.min[a] - o[a]) / d[a], tb = (b.max[a] - o[a]) / d[a];
       double s = -1.0;
       if (ta > tb) {
         std::swap(ta, tb);
@@ -283,13 +294,17 @@ bool World::raycast(const Vec3& origin, const Vec3& dir_in, double max_range, Ra
     found = true;
     hit.normal = Vec3::Zero();
     hit.normal[axis] = sign;
+    if (b.yaw != 0.0) {
+      const Vec3 local = hit.normal;
+      hit.normal = Vec3(c * local.x() - sn * local.y(), sn * local.x() + c * local.y(), 0.0);
+    }
     hit.texture = b.texture;
   }
   double s_floor = 0.0;
-  if (raycast_floor(origin, d, best, s_floor) && s_floor < best) {
+  if (raycast_floor(origin, d_world, best, s_floor) && s_floor < best) {
     best = s_floor;
     found = true;
-    const Vec3 p = origin + s_floor * d;
+    const Vec3 p = origin + s_floor * d_world;
     hit.normal = floor_normal(p.x(), p.y());
     hit.texture = rock_height(p.x(), p.y()) > 0.0 ? Texture::kRock : spec_.floor_texture;
     for (const Ramp& r : spec_.ramps)
@@ -297,7 +312,7 @@ bool World::raycast(const Vec3& origin, const Vec3& dir_in, double max_range, Ra
   }
   if (!found) return false;
   hit.distance = best;
-  hit.point = origin + best * d;
+  hit.point = origin + best * d_world;
   return true;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "legato/sim/world.hpp"
@@ -124,6 +125,33 @@ TEST(World, RayAtAWallGivesItsDistanceAndNormal) {
   EXPECT_NEAR(hit.distance, 0.7, 1e-12);
   EXPECT_NEAR((hit.normal - Vec3(0, 0, 1)).norm(), 0.0, 1e-12);
   EXPECT_EQ(hit.texture, Texture::kMetal);
+}
+
+TEST(World, ATurnedBoxIsHitOnItsTurnedFaces) {
+  // A 2 x 2 x 1 m crate centred at (5, 0), turned 45 deg: a corner points at the origin, at
+  // 5 - sqrt(2) m, and a face seen square-on along its normal is 1 m from the centre.
+  WorldSpec spec;
+  spec.x_min = -10.0;
+  spec.x_max = 10.0;
+  spec.y_min = -10.0;
+  spec.y_max = 10.0;
+  spec.boxes.push_back({Vec3(4, -1, 0), Vec3(6, 1, 1), Texture::kMetal, std::numbers::pi / 4.0});
+  const World w(spec);
+  RayHit hit;
+  ASSERT_TRUE(w.raycast(Vec3(0, 0, 0.5), Vec3(1, 0, 0), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 5.0 - std::sqrt(2.0), 1e-12);
+  EXPECT_EQ(hit.texture, Texture::kMetal);
+  // Along the face normal (-1, -1)/sqrt(2), from 3 m out: 2 m to the face.
+  const Vec3 n = Vec3(-1, -1, 0).normalized();
+  ASSERT_TRUE(w.raycast(Vec3(5, 0, 0.5) + 3.0 * n, -n, 30.0, hit));
+  EXPECT_NEAR(hit.distance, 2.0, 1e-12);
+  EXPECT_NEAR((hit.normal - n).norm(), 0.0, 1e-12);
+  // Its top from above, and beside it where the unturned box's corner was: the floor.
+  ASSERT_TRUE(w.raycast(Vec3(5.5, 0.5, 3.0), Vec3(0, 0, -1), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 2.0, 1e-12);
+  ASSERT_TRUE(w.raycast(Vec3(4.1, 0.9, 3.0), Vec3(0, 0, -1), 30.0, hit));
+  EXPECT_NEAR(hit.distance, 3.0, 1e-9);
+  EXPECT_NEAR((hit.normal - Vec3::UnitZ()).norm(), 0.0, 1e-12);
 }
 
 TEST(World, AlbedoIsInUnitRangeAndTextured) {

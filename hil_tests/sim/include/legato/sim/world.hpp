@@ -1,7 +1,8 @@
 #pragma once
 // The simulated world: the two arenas of the paper (§VII) as geometry the robot walks on and the
-// camera and LIDAR see. A floor height field (flat concrete, ramps, a rock bed), axis-aligned
-// boxes (walls, ceiling, crates, pillars) with procedural textures, and a lighting schedule.
+// camera and LIDAR see. A floor height field (flat concrete, ramps, a rock bed), boxes (walls,
+// ceiling, crates, pillars; axis-aligned or turned about the vertical) with procedural textures,
+// and a lighting schedule.
 // Everything is closed form and deterministic; ray casting is exact for boxes and converges to
 // 0.1 mm on the floor.
 #include <string>
@@ -41,10 +42,12 @@ struct RockBed {
   double edge = 0.2;     // m
 };
 
+/// A box: [min, max] turned by `yaw` (rad, about the vertical through its centre).
 struct Box {
   Vec3 min = Vec3::Zero();
   Vec3 max = Vec3::Zero();
   Texture texture = Texture::kPlainWall;
+  double yaw = 0.0;
 };
 
 /// Ambient light over time: piecewise constant levels with 2 s smooth transitions, in [0, 1].
