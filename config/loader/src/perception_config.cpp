@@ -84,6 +84,9 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
   p.max_reading_points = whole(m, "max_reading_points", p.max_reading_points, 100, 10000000);
   p.max_correspondence_m =
       m.number_or("max_correspondence_m", p.max_correspondence_m, Bound::kPositive);
+  p.min_normal_cos = m.number_or("min_normal_cos", p.min_normal_cos, Bound::kAny);
+  if (p.min_normal_cos < -1.0 || p.min_normal_cos > 1.0)
+    m.fail_at("min_normal_cos", "must be in [-1, 1] (-1: no normal check)");
   p.max_iterations = whole(m, "max_iterations", p.max_iterations, 1, 1000);
   p.converged_translation_m =
       m.number_or("converged_translation_m", p.converged_translation_m, Bound::kPositive);
@@ -149,6 +152,7 @@ PerceptionConfig read_document(const YAML::Node& root, const std::string& file) 
                                       "min_points",
                                       "max_reading_points",
                                       "max_correspondence_m",
+                                      "min_normal_cos",
                                       "max_iterations",
                                       "converged_translation_m",
                                       "converged_rotation_rad",

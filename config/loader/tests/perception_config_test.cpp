@@ -56,7 +56,7 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
   const PerceptionConfig c = load_perception_config_from_string(
       "aicp:\n  voxel_leaf_m: 0.12\n  alpha_m: 0.015\n  trim_min: 0.3\n"
       "  reference_update_on_refusal: false\n  max_iterations: 30\n"
-      "  place_with_odometry: false\n",
+      "  place_with_odometry: false\n  min_normal_cos: -1\n",
       "p.yaml");
   EXPECT_DOUBLE_EQ(c.aicp.voxel_leaf_m, 0.12);
   EXPECT_DOUBLE_EQ(c.aicp.alpha_m, 0.015);
@@ -65,6 +65,10 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
   EXPECT_EQ(c.aicp.max_iterations, 30);
   EXPECT_FALSE(c.aicp.place_with_odometry);
   EXPECT_TRUE(d.aicp.place_with_odometry);
+  EXPECT_DOUBLE_EQ(c.aicp.min_normal_cos, -1.0);
+  EXPECT_DOUBLE_EQ(d.aicp.min_normal_cos, 0.3);
+  EXPECT_NE(load_error("aicp:\n  min_normal_cos: 1.5\n").find("p.yaml:2: aicp.min_normal_cos"),
+            std::string::npos);
   const std::string bool_error = load_error("aicp:\n  reference_update_on_refusal: 1\n");
   EXPECT_NE(bool_error.find("p.yaml:2: aicp.reference_update_on_refusal: must be true or false"),
             std::string::npos)

@@ -93,7 +93,8 @@ bool AicpRegistrar::promote_last_aligned() {
   return true;
 }
 
-AicpOutcome AicpRegistrar::align(const Points& points, AicpResult& res, IcpResult& icp) const {
+AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, AicpResult& res,
+                                 IcpResult& icp) const {
   res.reference_id = reference_->id;
   res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
   icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_);
@@ -162,6 +163,10 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     for (std::size_t i = 0; i < voxels->size(); i += stride) subset->push_back((*voxels)[i]);
   }
   const Points& points = *subset;
+  // The reading's normals, turned toward its sensor at the sweep's end, for the ICP's normal
+  // check (AicpParams::min_normal_cos).
+  const PointsWithNormals::Ptr with_normal = with_normals(
+      points, params_.normal_neighbours, reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle);
   auto omega = [&] {
     return overlap(points, reference_->grid, reference_->R_w_b, reference_->p_w_b, geometry_,
                    params_);
@@ -174,12 +179,12 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     res.overlap = omega();
   }
   IcpResult icp;
-  AicpOutcome outcome = align(points, res, icp);
+  AicpOutcome outcome = align(*with_normal, res, icp);
   if (outcome == AicpOutcome::kResidualTooHigh && params_.reference_update_on_refusal &&
       promote_last_aligned()) {
     res.reference_updated = true;
     res.overlap = omega();
-    outcome = align(points, res, icp);
+    outcome = align(*with_normal, res, icp);
   }
   if (outcome != AicpOutcome::kAligned) {
     res.outcome = outcome;

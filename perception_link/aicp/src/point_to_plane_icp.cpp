@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
 
 namespace legato::aicp {
 namespace {
@@ -57,6 +58,8 @@ IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
   const PointsWithNormals& ref = *reference.cloud;
   if (reading.empty() || ref.empty()) return res;
   const double max_d2 = params.max_correspondence_m * params.max_correspondence_m;
+  // Added to an incompatible match's squared distance: more than any compatible one's.
+  const double kIncompatible = 2.0 * max_d2 + 1.0;
   std::vector<Match> matches;
   matches.reserve(reading.size());
   std::vector<int> index(1);
@@ -77,7 +80,16 @@ IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
       q.z = static_cast<float>(moved[i].z());
       if (reference.tree.nearestKSearch(q, 1, index, dist2) != 1) continue;
       if (static_cast<double>(dist2[0]) > max_d2) continue;
-      matches.push_back({static_cast<int>(i), index[0], static_cast<double>(dist2[0])});
+      Match m{static_cast<int>(i), index[0], static_cast<double>(dist2[0])};
+      if constexpr (std::is_same_v<ReadingPoint, pcl::PointNormal>) {
+        // Surfaces that face different ways (AicpParams::min_normal_cos) are the last to keep:
+        // still matches (in eq. 9's quantile), but behind every compatible one.
+        const Vec3 n_reading = R * p.getNormalVector3fMap().template cast<double>();
+        const Vec3 n_reference =
+            ref[static_cast<std::size_t>(index[0])].getNormalVector3fMap().template cast<double>();
+        if (n_reading.dot(n_reference) < params.min_normal_cos) m.distance2 += kIncompatible;
+      }
+      matches.push_back(m);
     }
     // The closest `kept` first (by distance, ties by index: a total order, so the same input
     // gives the same kept set); the rest in no order.

@@ -5,6 +5,8 @@
 //    0-24 m along it, walking on or turned back. Near, alignment succeeds with error <= 5 cm /
 //    1 deg; far, where the sweeps share too little to fix the position along the arena, it is
 //    refused, never reported wrong; below 11 % overlap the reading becomes the reference.
+//  - A storage yard with crates at every angle: aligned out to 13 m from the reference; the
+//    normal check (AicpParams::min_normal_cos) keeps the crates' far sides from pulling.
 //  - A featureless corridor: the walls, floor and ceiling leave the axis unconstrained; the
 //    alignment is refused as degenerate, never reported.
 //  - Wrong initial guesses (metres, tens of degrees): refused, or right; never a wrong pose.
@@ -143,28 +145,86 @@ struct Trial {
   Pose truth;
 };
 
+/// Readings at each offset along x and yaw, against a fresh registrar holding the reference
+/// taken at the origin (yaw 0), each placed 8 cm and 1.5 deg off.
+std::vector<Trial> run_trials(const sim::World& w, const std::vector<double>& yaws,
+                              const std::vector<double>& offsets, std::uint64_t seed,
+                              const AicpParams& params = {}) {
+  const Reading reference = true_sweep(w, standing(w, 0.0, 0.0, 0.0), seed++);
+  std::vector<Trial> t;
+  for (double yaw : yaws) {
+    for (double offset : offsets) {
+      AicpRegistrar reg(geometry_of({}), params);
+      EXPECT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
+      const Pose truth = standing(w, offset, 0.3, yaw);
+      const Pose guess = with_error(truth, kSmallRotationError, kSmallTranslationError);
+      const Reading reading = placed_with(true_sweep(w, truth, seed++), truth, guess);
+      t.push_back({offset, yaw, reg.process(reading), truth});
+      char what[64];
+      std::snprintf(what, sizeof what, "yaw %3.0f, %4.1f m", yaw, offset);
+      print(what, t.back().result, truth);
+    }
+  }
+  return t;
+}
+
 const std::vector<Trial>& trials() {
-  static const std::vector<Trial> out = [] {
-    const sim::World& w = industrial();
-    const Reading reference = true_sweep(w, standing(w, 0.0, 0.0, 0.0), 11);
-    std::vector<Trial> t;
-    std::uint64_t seed = 12;
-    for (double yaw : {8.0, 180.0}) {
-      for (double offset : {0.0, 3.0, 6.0, 9.0, 12.0, 13.0, 14.0, 16.0, 18.0, 20.0, 22.0, 24.0}) {
-        AicpRegistrar reg(geometry_of({}), AicpParams{});
-        EXPECT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
-        const Pose truth = standing(w, offset, 0.3, yaw);
-        const Pose guess = with_error(truth, kSmallRotationError, kSmallTranslationError);
-        const Reading reading = placed_with(true_sweep(w, truth, seed++), truth, guess);
-        t.push_back({offset, yaw, reg.process(reading), truth});
-        char what[64];
-        std::snprintf(what, sizeof what, "yaw %3.0f, %4.1f m", yaw, offset);
-        print(what, t.back().result, truth);
+  static const std::vector<Trial> out =
+      run_trials(industrial(), {8.0, 180.0},
+                 {0.0, 3.0, 6.0, 9.0, 12.0, 13.0, 14.0, 16.0, 18.0, 20.0, 22.0, 24.0}, 11);
+  return out;
+}
+
+/// Deterministic uniform numbers in [0, 1) (splitmix64): the yard's layout is the same on every
+/// standard library.
+class Uniform {
+ public:
+  explicit Uniform(std::uint64_t seed) : s_(seed) {}
+  double operator()() {
+    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30U)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27U)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31U;
+    return static_cast<double>(z >> 11U) * 0x1.0p-53;
+  }
+  double in(double lo, double hi) { return lo + (hi - lo) * (*this)(); }
+
+ private:
+  std::uint64_t s_;
+};
+
+/// An open storage yard, 44 x 16 m without a roof: a warehouse wall along one side, lamp posts
+/// along the other, and crates at every angle either side of a lane along x. Unlike the
+/// industrial hall's axis-aligned faces, faces of many orientations are seen from both ends of
+/// the lane, so a reading far from the reference still shares the clutter between them.
+const sim::World& storage_yard() {
+  static const sim::World w([] {
+    sim::WorldSpec spec;
+    spec.name = "storage-yard";
+    spec.x_min = -4.0;
+    spec.x_max = 40.0;
+    spec.y_min = -8.0;
+    spec.y_max = 8.0;
+    // A warehouse along one side, its wall with pilasters every 3.7 m; lamp posts on the other.
+    spec.boxes.push_back({Vec3(-4, 8.0, 0.0), Vec3(40, 8.6, 6.0), sim::Texture::kBrick});
+    for (double x = -2.0; x < 39.0; x += 3.7)
+      spec.boxes.push_back({Vec3(x, 7.6, 0.0), Vec3(x + 0.4, 8.0, 6.0), sim::Texture::kBrick});
+    for (double x = 1.0; x < 39.0; x += 6.1)
+      spec.boxes.push_back(
+          {Vec3(x, -7.6, 0.0), Vec3(x + 0.2, -7.4, 5.0), sim::Texture::kMetal, 0.4});
+    Uniform u(2017);
+    for (double x = -3.0; x < 39.0; x += 2.6) {
+      for (double side : {-1.0, 1.0}) {
+        const double cx = x + u.in(-0.8, 0.8);
+        const double cy = side * u.in(2.2, 7.0);
+        const double hx = u.in(0.25, 0.9), hy = u.in(0.25, 0.9), h = u.in(0.4, 2.6);
+        spec.boxes.push_back({Vec3(cx - hx, cy - hy, 0.0), Vec3(cx + hx, cy + hy, h),
+                              sim::Texture::kMetal, u.in(0.0, std::numbers::pi / 2.0)});
       }
     }
-    return t;
-  }();
-  return out;
+    return spec;
+  }());
+  return w;
 }
 
 std::string trial_name(const Trial& t) {
@@ -211,6 +271,59 @@ TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
   }
   EXPECT_GE(refused, 4);
   EXPECT_GE(resets, 2);
+}
+
+TEST(AicpSimArena, AlignsFarFromTheReferenceInAClutteredYard) {
+  // Walking along the yard's lane: aligned to 5 cm / 1 deg out to 13 m from the reference
+  // (overlap ~0.23); beyond, the sweeps share too little to fix the position along the lane and
+  // the alignment is refused, never reported wrong; below 11 % the reading becomes the reference.
+  const std::vector<Trial> yard =
+      run_trials(storage_yard(), {8.0}, {0.0, 4.0, 8.0, 10.0, 12.0, 13.0, 14.0, 15.0, 16.0}, 51);
+  double lowest_aligned = 1.0;
+  int resets = 0;
+  for (const Trial& t : yard) {
+    SCOPED_TRACE(trial_name(t));
+    const AicpResult& r = t.result;
+    if (t.offset_m <= 13.0) {
+      ASSERT_EQ(r.outcome, AicpOutcome::kAligned) << outcome_name(r.outcome);
+    }
+    if (r.outcome == AicpOutcome::kAligned) {
+      EXPECT_LT(position_error(r, t.truth), 0.05);
+      EXPECT_LT(rotation_error_deg(r, t.truth), 1.0);
+      lowest_aligned = std::min(lowest_aligned, r.overlap);
+    } else if (r.outcome == AicpOutcome::kReferenceReset) {
+      EXPECT_LT(r.overlap, 0.11);
+      ++resets;
+    } else {
+      EXPECT_TRUE(r.outcome == AicpOutcome::kDegenerate ||
+                  r.outcome == AicpOutcome::kResidualTooHigh)
+          << outcome_name(r.outcome);
+    }
+  }
+  EXPECT_LT(lowest_aligned, 0.25);
+  EXPECT_GE(resets, 1);
+}
+
+TEST(AicpSimArena, TheNormalCheckRemovesTheFarSidePull) {
+  // Without AicpParams::min_normal_cos, points on the far sides of the crates, which the
+  // reference never saw, match the near sides' planes and pull the reading toward the
+  // reference: the error grows with the distance from it.
+  AicpParams without;
+  without.min_normal_cos = -1.0;
+  const std::vector<Trial> off = run_trials(storage_yard(), {8.0}, {10.0, 12.0}, 52, without);
+  const std::vector<Trial> on = run_trials(storage_yard(), {8.0}, {10.0, 12.0}, 52);
+  double sum_off = 0.0, sum_on = 0.0;
+  for (std::size_t i = 0; i < on.size(); ++i) {
+    ASSERT_EQ(on[i].result.outcome, AicpOutcome::kAligned);
+    sum_on += position_error(on[i].result, on[i].truth);
+    if (off[i].result.outcome == AicpOutcome::kAligned)
+      sum_off += position_error(off[i].result, off[i].truth);
+    else
+      sum_off += 0.05;  // refused: no better than the 5 cm bound
+  }
+  std::printf("error at 10 and 12 m, summed: %.1f mm without the normal check, %.1f mm with\n",
+              1e3 * sum_off, 1e3 * sum_on);
+  EXPECT_LT(sum_on, 0.6 * sum_off);
 }
 
 TEST(AicpSimArena, RefusesADegenerateCorridor) {

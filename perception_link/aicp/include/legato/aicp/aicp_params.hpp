@@ -15,6 +15,14 @@ struct AicpParams {
   int max_reading_points = 12000;
   // ICP (point-to-plane).
   double max_correspondence_m = 0.5;  // matches farther apart are never used
+  // The outlier filter keeps compatible matches first: the reading's normal at its point and the
+  // reference's, each turned toward its own sensor, with a cosine of at least this (0.3: within
+  // 73 deg). A point on a face the reference never saw (the far side of a crate, a face round
+  // the corner) otherwise matches the near side's plane and pulls the reading toward the
+  // reference: in the storage yard of test_aicp_sim_arena.cpp, 15 and 27 mm at 10 and 12 m from
+  // the reference, against 4 and 12 mm with it. At 0.7 the yard does better still, but a
+  // cluttered room loses too many good matches at edges (test_icp.cpp). -1 turns it off.
+  double min_normal_cos = 0.3;
   int max_iterations = 60;
   double converged_translation_m = 1e-4;  // an update smaller than both ends the iterations
   double converged_rotation_rad = 1e-5;

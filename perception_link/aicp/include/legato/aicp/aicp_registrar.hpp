@@ -71,7 +71,7 @@ class AicpRegistrar {
   bool promote_last_aligned();
   /// ICP of the reading against the reference and the tests of eq. 7-9 and alignability; fills
   /// res's figures and returns its outcome (kAligned or why not).
-  AicpOutcome align(const Points& points, AicpResult& res, IcpResult& icp) const;
+  AicpOutcome align(const PointsWithNormals& points, AicpResult& res, IcpResult& icp) const;
 
   LidarGeometry geometry_;
   AicpParams params_;

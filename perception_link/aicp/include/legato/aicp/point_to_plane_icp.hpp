@@ -37,8 +37,9 @@ struct IcpResult {
   Vec3 centroid = Vec3::Zero();
 };
 
-/// The reading's points only are used (its normals, if it has any, are not): instantiated for
-/// pcl::PointXYZ and pcl::PointNormal.
+/// Instantiated for pcl::PointXYZ and pcl::PointNormal. A reading with normals (turned toward
+/// its sensor, as the reference's) is matched only where the two normals agree
+/// (AicpParams::min_normal_cos); a reading of points alone is matched by distance only.
 template <typename ReadingPoint>
 IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
                              const MatchTarget& reference, double keep_ratio,
