@@ -1,6 +1,8 @@
 #include "legato/runtime/replay.hpp"
 
 #include <array>
+#include <cerrno>
+#include <cinttypes>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -58,7 +60,7 @@ std::vector<StateRecord> read_states(const std::string& path) {
   return read_records<StateRecord>(f.get());
 }
 
-ReplayResult replay_run(const std::string& dir) {
+ReplayResult replay_run(const std::string& dir, const ReplayOptions& options) {
   const std::string inputs_path = dir + "/inputs.bin";
   File inputs = open_or_throw(inputs_path);
   const std::string config_text =
@@ -93,8 +95,15 @@ ReplayResult replay_run(const std::string& dir) {
     if (i > 0 && t.tick != ticks[i - 1].tick + 1)
       result.tick_gaps += t.tick - ticks[i - 1].tick - 1;
     while (next_correction < corrections.size() && corrections[next_correction].tick <= t.tick) {
-      (void)estimator->attach_correction(from_correction_input(corrections[next_correction]));
+      const Correction c = from_correction_input(corrections[next_correction]);
       ++next_correction;
+      const bool wanted =
+          c.source == CorrectionSource::kAicp ? options.aicp : options.visual_odometry;
+      if (!wanted) {
+        ++result.left_out;
+        continue;
+      }
+      (void)estimator->attach_correction(c);
       ++result.corrections;
     }
     from_tick_input(t, imu, joints);
@@ -121,6 +130,24 @@ ReplayResult replay_run(const std::string& dir) {
     }
   }
   return result;
+}
+
+void write_states_csv(const std::vector<StateRecord>& states, const std::string& path) {
+  File f(std::fopen(path.c_str(), "w"));
+  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+  std::fprintf(f.get(),
+               "time_ns,publish_ns,tick,status,flags,x,y,z,qw,qx,qy,qz,vx,vy,vz,"
+               "stale_legs,bus_faults,imu_missing\n");
+  for (const StateRecord& s : states) {
+    std::fprintf(f.get(),
+                 "%" PRId64 ",%" PRId64 ",%" PRIu64
+                 ",%u,%u,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%u,%u,%" PRIu64 "\n",
+                 s.time_ns, s.publish_ns, s.tick, s.status, s.flags, s.position[0], s.position[1],
+                 s.position[2], s.orientation[0], s.orientation[1], s.orientation[2],
+                 s.orientation[3], s.velocity[0], s.velocity[1], s.velocity[2], s.stale_legs_mask,
+                 s.bus_fault_mask, s.imu_missing);
+  }
+  if (std::fflush(f.get()) != 0) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace legato::runtime

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 #include "legato/config/load_config.hpp"
 #include "legato/runtime/log_writer.hpp"
@@ -112,6 +114,55 @@ TEST_F(ReplayTest, ReplayWithoutTheCorrectionDiffersAfterIt) {
   EXPECT_EQ(r.corrections, 0u);
   ASSERT_NE(r.first_mismatch, UINT64_MAX);
   EXPECT_GT(r.first_mismatch, kCorrectionTick);
+}
+
+TEST_F(ReplayTest, LeavingOutASourceReplaysWithoutItsCorrections) {
+  // The logged correction is AICP's: left out with `aicp` (as if the run had none), kept when
+  // only the VO is left out.
+  const ReplayResult without_aicp = replay_run(dir_, {.visual_odometry = true, .aicp = false});
+  EXPECT_EQ(without_aicp.corrections, 0u);
+  EXPECT_EQ(without_aicp.left_out, 1u);
+  ASSERT_NE(without_aicp.first_mismatch, UINT64_MAX);
+  EXPECT_GT(without_aicp.first_mismatch, kCorrectionTick);
+  fs::remove(dir_ + "/corrections.bin");
+  const ReplayResult none = replay_run(dir_);
+  ASSERT_EQ(none.states.size(), without_aicp.states.size());
+  EXPECT_EQ(none.states.back().position[0], without_aicp.states.back().position[0]);
+}
+
+TEST_F(ReplayTest, LeavingOutTheOtherSourceKeepsTheRunBitForBit) {
+  const ReplayResult r = replay_run(dir_, {.visual_odometry = false, .aicp = true});
+  EXPECT_EQ(r.corrections, 1u);
+  EXPECT_EQ(r.left_out, 0u);
+  EXPECT_EQ(r.first_mismatch, UINT64_MAX);
+}
+
+TEST_F(ReplayTest, StatesCsvHasTheStateReadersColumns) {
+  const ReplayResult r = replay_run(dir_);
+  const std::string csv = dir_ + "/replayed.csv";
+  write_states_csv(r.states, csv);
+  std::ifstream in(csv);
+  std::string header, line, last;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "time_ns,publish_ns,tick,status,flags,x,y,z,qw,qx,qy,qz,vx,vy,vz,stale_legs,"
+            "bus_faults,imu_missing");
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, kTicks);
+  // The last row: tick 5999, running, and its x as the run published it (9 digits).
+  std::stringstream ss(last);
+  std::vector<std::string> cells;
+  for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  ASSERT_EQ(cells.size(), 18u);
+  EXPECT_EQ(cells[2], std::to_string(kTicks - 1));
+  EXPECT_EQ(cells[3], std::to_string(kStatusRunning));
+  EXPECT_NEAR(std::stod(cells[5]), last_.position[0],
+              1e-8 * std::max(1.0, std::abs(last_.position[0])));
+  EXPECT_THROW(write_states_csv(r.states, dir_ + "/no/such/dir/x.csv"), std::runtime_error);
 }
 
 TEST_F(ReplayTest, AChangedInputIsNoticedAtItsTick) {

@@ -53,7 +53,9 @@ void usage(std::FILE* out) {
       "usage:\n"
       "  legato run --config FILE [--log-dir DIR] [--duration S] [--shm NAME] [--no-rt]\n"
       "             [--synthetic-corrections HZ]\n"
-      "  legato replay DIR\n"
+      "  legato replay DIR [--without vo|aicp|corrections] [--csv FILE]\n"
+      "                              the run's estimate again; --without leaves out those\n"
+      "                              corrections (no bit-for-bit check then), --csv writes it\n"
       "  legato profile DIR [--png FILE]\n"
       "  legato keygen FILE          a new perception-link key (mode 0600) for both computers\n",
       out);
@@ -279,15 +281,35 @@ int run_command(const RunArgs& args) {
   return loop.statistics().imu_never_arrived ? kExitNoImu : 0;
 }
 
-int replay_command(const std::string& dir) {
+int replay_command(const std::string& dir, const std::string& without, const std::string& csv) {
+  ReplayOptions options;
+  if (without == "vo") {
+    options.visual_odometry = false;
+  } else if (without == "aicp") {
+    options.aicp = false;
+  } else if (without == "corrections") {
+    options.visual_odometry = options.aicp = false;
+  } else if (!without.empty()) {
+    std::fprintf(stderr, "legato replay: --without takes vo, aicp or corrections, not '%s'\n",
+                 without.c_str());
+    return kExitUsage;
+  }
   try {
-    const ReplayResult r = replay_run(dir);
-    std::printf("replayed %" PRIu64 " ticks, %" PRIu64 " corrections\n", r.ticks, r.corrections);
+    const ReplayResult r = replay_run(dir, options);
+    std::printf("replayed %" PRIu64 " ticks, %" PRIu64 " corrections", r.ticks, r.corrections);
+    if (!without.empty())
+      std::printf(", %" PRIu64 " left out (--without %s)", r.left_out, without.c_str());
+    std::printf("\n");
+    if (!csv.empty()) {
+      write_states_csv(r.states, csv);
+      std::printf("states: %s\n", csv.c_str());
+    }
     if (r.tick_gaps > 0) {
       std::printf("the input log misses %" PRIu64 " ticks (ring overflow): not comparable\n",
                   r.tick_gaps);
       return kExitUsage;
     }
+    if (!without.empty()) return 0;  // a different estimate by design: nothing to compare
     if (!r.have_reference) {
       std::printf("no states.bin to compare with\n");
       return 0;
@@ -330,7 +352,22 @@ int main(int argc, char** argv) {
     usage(stdout);
     return 0;
   }
-  if (cmd == "replay" && argc == 3) return replay_command(argv[2]);
+  if (cmd == "replay" && argc >= 3) {
+    std::string without, csv;
+    for (int i = 3; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--without" && i + 1 < argc) {
+        without = argv[++i];
+      } else if (a == "--csv" && i + 1 < argc) {
+        csv = argv[++i];
+      } else {
+        std::fprintf(stderr, "legato replay: unknown or incomplete option '%s'\n", a.c_str());
+        usage(stderr);
+        return kExitUsage;
+      }
+    }
+    return replay_command(argv[2], without, csv);
+  }
   if (cmd == "keygen" && argc == 3) {
     std::string error;
     if (!link::write_new_key_file(argv[2], error)) {
