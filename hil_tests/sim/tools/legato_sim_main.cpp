@@ -10,7 +10,7 @@
 //   legato-sim play   --scenario S --config FILE [--duration S] [--imu mems|fog] [--seed N]
 //                     [--truth FILE] [--start-delay S] [--fault F]... [--no-vibration]
 //                     [--rate HZ] [--camera-stream DIR [--camera-size WxH] [--camera-rate HZ]]
-//                     [--lidar-stream DIR]
+//                     [--lidar-stream DIR] [--stream-tail S]
 // (`run` and `play` take --rate HZ: the IMU and joint sample rate, 1000 by default.)
 //   legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]
 //
@@ -60,6 +60,7 @@ struct Options {
   bool camera = true, lidar = true;
   std::string truth, estimate, camera_stream, lidar_stream;
   double start_delay_s = 0.5;
+  double stream_tail_s = 0.0;
   std::vector<std::string> faults;
   double rate_hz = 1000.0;
 };
@@ -121,7 +122,7 @@ int usage(const std::string& why) {
       "                      [--seed N] [--truth FILE] [--start-delay S] [--fault F]...\n"
       "                      [--rate HZ]   (run takes --rate too; default 1000)\n"
       "                      [--camera-stream DIR [--camera-size WxH (512x512)]\n"
-      "                      [--camera-rate HZ]] [--lidar-stream DIR]\n"
+      "                      [--camera-rate HZ]] [--lidar-stream DIR] [--stream-tail S]\n"
       "       legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]\n"
       "F: imu-gap@T:D, bus-silent@T:D:BUS, bus-off@T:D:BUS, garbage@T:D:HZ, error-passive@T:D:BUS\n"
       "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, "
@@ -189,6 +190,9 @@ std::string parse(int argc, char** argv, Options& o) {
       o.camera_stream = v;
     } else if (a == "--lidar-stream") {
       o.lidar_stream = v;
+    } else if (a == "--stream-tail") {
+      if (!parse_number(v, x) || x < 0 || x > 60) return "--stream-tail must be in [0, 60] s";
+      o.stream_tail_s = x;
     } else if (a == "--estimate") {
       o.estimate = v;
     } else if (a == "--fault") {
@@ -277,6 +281,7 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
   po.camera_height = o.camera_size_given ? o.camera_height : 512;
   po.camera_rate_hz = o.camera_rate;
   po.lidar_stream_dir = o.lidar_stream;
+  po.stream_tail_s = o.stream_tail_s;
   if (!po.lidar_stream_dir.empty() && po.lidar_stream_dir == po.camera_stream_dir)
     return usage("--lidar-stream and --camera-stream need folders of their own");
   for (const std::string& text : o.faults) {

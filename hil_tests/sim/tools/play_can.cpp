@@ -159,15 +159,17 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
   const auto render0 = std::chrono::steady_clock::now();
   for (long k = 0; k < n; ++k) {
     const sim::SimSample& smp = simulator.step();
-    if (camera && k == camera_tick(static_cast<long>(stream_frames.size()))) {
+    const bool streaming = static_cast<double>(k) / s.rate_hz <= o.duration_s - o.stream_tail_s;
+    if (camera && streaming && k == camera_tick(static_cast<long>(stream_frames.size()))) {
       sim::render_at_sample(*camera, simulator, cfg.robot, smp.truth, simulator.time_s(), frame);
       stream->write_images(static_cast<long>(stream_frames.size()), frame);
       stream_frames.push_back({k, frame.ambient, frame.blur_px});
     }
     // Line i starts at i / 40 s whatever the sample rate (its beams are cast from the true
     // motion at their own times), once the simulation has reached it.
-    while (lidar && static_cast<double>(lidar_lines.size()) / lidar_rate_hz <=
-                        static_cast<double>(k) / s.rate_hz) {
+    while (lidar && streaming &&
+           static_cast<double>(lidar_lines.size()) / lidar_rate_hz <=
+               static_cast<double>(k) / s.rate_hz) {
       const double t_line = static_cast<double>(lidar_lines.size()) / lidar_rate_hz;
       lidar_lines.emplace_back();
       lidar->scan(t_line, 0, truth_pose_at, lidar_lines.back());

@@ -41,6 +41,10 @@ struct PlayOptions {
   // The spinning LIDAR as a live stream for legato-perception's AICP (legato/sim/lidar_stream.hpp):
   // simulated before playing, each line published at the end of its last beam. Empty: none.
   std::string lidar_stream_dir;
+  // The streams end this long before the robot stops: what the perception computer sends about
+  // their last frames and sweeps still reaches a running estimator (it attaches corrections in
+  // its ticks; a robot keeps running).
+  double stream_tail_s = 0.0;
 };
 
 struct PlayResult {
