@@ -20,9 +20,13 @@
 // port cannot be bound).
 #include <pthread.h>
 #include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -179,18 +183,27 @@ File open_output(const std::string& path) {
   return f;
 }
 
-/// The AICP thread under a real-time policy (legato-perception started with chrt): one priority
-/// below the VO's. A sweep's alignment takes a few hundred ms every 3 s, the VO has a frame every
-/// 100-200 ms: on a computer with fewer cores than threads the frames go first. Under SCHED_OTHER
-/// nothing changes.
+/// The AICP thread one step below the VO's: a sweep's alignment takes a few hundred ms every 3 s,
+/// the VO has a frame every 100-200 ms, and on a computer with fewer cores than threads the frames
+/// go first. Under a real-time policy (legato-perception started with chrt): one priority below.
+/// Under SCHED_OTHER: 5 nice levels above the process's (a third of the VO's share when both want
+/// the CPU), as this thread's own nice value (Linux's nice is per thread).
 void below_the_vo() {
   int policy = 0;
   sched_param p{};
   if (pthread_getschedparam(pthread_self(), &policy, &p) != 0) return;
-  if ((policy != SCHED_FIFO && policy != SCHED_RR) || p.sched_priority <= 1) return;
-  p.sched_priority -= 1;
-  if (pthread_setschedparam(pthread_self(), policy, &p) != 0)
-    std::fprintf(stderr, "legato-perception: could not lower the AICP thread's priority\n");
+  if (policy == SCHED_FIFO || policy == SCHED_RR) {
+    if (p.sched_priority <= 1) return;
+    p.sched_priority -= 1;
+    if (pthread_setschedparam(pthread_self(), policy, &p) != 0)
+      std::fprintf(stderr, "legato-perception: could not lower the AICP thread's priority\n");
+    return;
+  }
+  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
+  errno = 0;
+  const int nice_now = getpriority(PRIO_PROCESS, tid);
+  if (errno != 0 || setpriority(PRIO_PROCESS, tid, std::min(nice_now + 5, 19)) != 0)
+    std::fprintf(stderr, "legato-perception: could not raise the AICP thread's nice value\n");
 }
 
 /// A recording's times moved onto this computer's monotonic clock, the same shift for the
