@@ -145,5 +145,34 @@ check_replay() {
   grep -q "^identical: $ticks of $ticks states" "$2" || fail "the replay differs"
 }
 
+# configurations_report LOGDIR TRUTH OUTDIR CONFIG...: the run's estimate again by `legato
+# replay`, leaving out corrections, for each CONFIG (imu-lo, imu-lo-vo, imu-lo-aicp,
+# imu-lo-vo-aicp), judged against the ground truth by `legato-sim hil-compare`: the estimator's
+# part of each configuration of Table II on this run's own inputs. Writes OUTDIR/CONFIG.csv and
+# .json, and prints a markdown table.
+configurations_report() {
+  local log="$1" truth="$2" out="$3" config without
+  shift 3
+  echo "| configuration | corrections attached (left out) | DDT XYZ cm/m | DDT Z cm/m | final error m |"
+  echo "|---|---:|---:|---:|---:|"
+  for config in "$@"; do
+    case "$config" in
+      imu-lo) without=(--without corrections) ;;
+      imu-lo-vo) without=(--without aicp) ;;
+      imu-lo-aicp) without=(--without vo) ;;
+      imu-lo-vo-aicp) without=() ;;
+      *) fail "configurations_report: unknown configuration $config" ;;
+    esac
+    "$BIN/legato" replay "$log" "${without[@]}" --csv "$out/$config.csv" >"$out/$config.replay"       || fail "legato replay ${without[*]} failed: $(cat "$out/$config.replay")"
+    "$BIN/legato-sim" hil-compare --truth "$truth" --estimate "$out/$config.csv"       --json "$out/$config.json" >/dev/null || fail "hil-compare of the $config replay failed"
+    local attached left
+    attached=$(sed -n 's/^replayed [0-9]* ticks, \([0-9]*\) corrections.*/\1/p' "$out/$config.replay")
+    left=$(sed -n 's/.*, \([0-9]*\) left out.*/\1/p' "$out/$config.replay")
+    printf '| %s | %s (%s) | %.2f | %.2f | %.3f |\n' "$config" "$attached" "${left:-0}" \
+      "$(json_get "$out/$config.json" ddt_xyz)" "$(json_get "$out/$config.json" ddt_z)" \
+      "$(json_get "$out/$config.json" final_error_m)"
+  done
+}
+
 # settle: let legato and the reader work off what is queued (the VM is slow) before stopping.
 settle() { sleep "${SETTLE_S:-2}"; }

@@ -8,12 +8,15 @@
 # Checks: every published line was read; sweeps were aligned and each one sent was acknowledged;
 # legato attached every correction it queued and refused none; the RT thread allocated nothing;
 # `legato replay` reproduces the run bit for bit; what the controller read ends within a quarter
-# of the offline IMU-LO run's final error (AICP ties the estimate to the first cloud); and its
-# drift (DDT, 10 s windows) is no worse than the offline IMU-LO's (mode aicp: between the sweeps
-# leg odometry drifts as before, and the 30 s run's DDT moves by 15 % with the timing of 6
-# corrections; the offline IMU-LO-AICP figure is reported beside it), or below 0.85 of it (mode
+# of the offline IMU-LO run's final error (AICP ties the estimate to the first cloud); replayed
+# without its corrections (the same inputs) the run ends farther off; and its drift (DDT, 10 s
+# windows) is within 1.25 times that replay's (mode aicp: between the sweeps leg odometry drifts
+# as before; the offline IMU-LO-AICP figure is reported beside it) or below 0.85 of it (mode
 # vo-aicp; rendering the camera offline in the emulated VM would take hours).
-# The report: the figures of this run, the AICP latency and legato's tick latency profile.
+# The report (report.md): the configurations of Table II on this run's own inputs (IMU-LO and
+# IMU-LO-AICP; in mode vo-aicp all four), by `legato replay --without`, the perception computer's
+# figures and legato's tick latency profile; with its corrections the replay must end nearer the
+# truth than without.
 #   test_aicp.sh BIN WORK [aicp|vo-aicp] [SECONDS]
 BIN="$1" WORK="$2" MODE="${3:-aicp}" SECONDS_TO_PLAY="${4:-30}"
 # The robot at 250 Hz, as in the VO test: under TCG the perception computer's work costs ~30
@@ -69,7 +72,7 @@ if [ "$MODE" = vo-aicp ]; then
 fi
 chrt -f 85 "$BIN/legato-sim" play --scenario exp1 --config "$WORK/config.yaml" \
   --duration "$SECONDS_TO_PLAY" --imu mems --truth "$WORK/truth.csv" --start-delay 4 --rate "$RATE" \
-  --lidar-stream "$LSTREAM" "${camera_args[@]}" >"$WORK/play.out" 2>&1 &
+  --lidar-stream "$LSTREAM" "${camera_args[@]}" --stream-tail 3 >"$WORK/play.out" 2>&1 &
 PLAY_PID=$!
 PIDS+=("$PLAY_PID")
 for _ in $(seq 600); do
@@ -80,8 +83,13 @@ done
 [ -f "$LSTREAM/dataset.yaml" ] || fail "no LIDAR stream after 300 s"
 LEGATO="$BIN/legato-alloc-count" start_legato "$WORK/config.yaml" "$WORK/log"
 READER_RATE=100 READER_CHRT="chrt -f 65" start_reader "$WORK/config.yaml" "$WORK/reader.csv"
-# The perception computer at SCHED_FIFO 60, below both links' threads (test_vo.sh).
-ip netns exec "$NS" chrt -f 60 "$BIN/legato-perception" --lidar "$LSTREAM" "${source_args[@]}" \
+# The perception computer under SCHED_OTHER (its link thread at FIFO 70 from its config; the AICP
+# thread 5 nice levels below the VO): on its own computer it would run under chrt, but here it
+# shares the VM's one CPU with the robot, and an alignment at SCHED_FIFO (about 0.8 s in the VM)
+# drove the real-time threads past the kernel's RT throttling limit (950 ms of each second):
+# every one of them, the player's included, then waits up to 50 ms (late ticks), and the camera
+# stream's publisher, at SCHED_OTHER, was starved (the VO dropped a fifth of its frames).
+ip netns exec "$NS" "$BIN/legato-perception" --lidar "$LSTREAM" "${source_args[@]}" \
   --config "$WORK/perception.yaml" --aicp-out "$WORK/sweeps.csv" >"$WORK/perception.out" 2>&1 &
 PERCEPTION_PID=$!
 PIDS+=("$PERCEPTION_PID")
@@ -104,8 +112,10 @@ aicp_sent=$(perc "AICP poses sent")
 vo_sent=$(perc "windows sent")
 acked=$(perc "acknowledged")
 expired=$(perc "expired")
-# 30 s at 10 rpm: 10 half-revolutions, less those before legato ran and the reference; eq. 7-9
-# refuse 2-3 of the other 8 (as offline: 6 of 9 aligned), the drift checks below judge the rest.
+# 27 s of LIDAR at 10 rpm (the streams end 3 s before the robot stops, so that the last sweep's
+# alignment, up to 2 s in the VM, reaches a ticking legato): 9 half-revolutions, less those
+# before legato ran and the reference; eq. 7-9 refuse 2-3 of the rest; the drift checks below
+# judge the others.
 [ "${aligned:-0}" -ge $((SECONDS_TO_PLAY / 10)) ] || fail "only ${aligned:-0} of $sweeps sweeps aligned"
 [ "$aicp_sent" = "$aligned" ] || fail "$aligned sweeps aligned, $aicp_sent sent"
 sent=$((aicp_sent + ${vo_sent:-0}))
@@ -127,18 +137,64 @@ offline_final=$(json_get "$WORK/offline.json" translation_final_m)
 note "final position error: HIL $MODE $hil_final m, offline IMU-LO $offline_final m"
 less "$hil_final" "$(awk -v o="$offline_final" 'BEGIN { print 0.25 * o }')" \
   || fail "with $MODE the final error $hil_final m is not below a quarter of the IMU-LO's $offline_final m"
+"$BIN/legato" profile "$WORK/log" | tee "$WORK/profile.txt"
+
+# The report: the configurations of Table II on this run's inputs (legato replay leaving out
+# corrections), the perception computer's figures and legato's latency profile, in report.md.
+configs=(imu-lo imu-lo-aicp)
+[ "$MODE" = vo-aicp ] && configs=(imu-lo imu-lo-vo imu-lo-aicp imu-lo-vo-aicp)
+mkdir -p "$WORK/configurations"
+{
+  echo "# HIL $MODE: exp1, ${SECONDS_TO_PLAY} s at $RATE Hz, MEMS IMU"
+  echo
+  echo "The estimator on this run's inputs with the corrections it received, and without some"
+  echo "(\`legato replay --without\`); what the controller read: DDT XYZ $hil cm/m, final error $hil_final m."
+  echo
+  configurations_report "$WORK/log" "$WORK/truth.csv" "$WORK/configurations" "${configs[@]}"
+  echo
+  echo "## The perception computer"
+  echo
+  echo '```'
+  grep -E "^(aicp|vo|link|frames|lidar)" "$WORK/perception.out"
+  echo '```'
+  echo
+  echo "## legato's latency profile"
+  echo
+  echo '```'
+  cat "$WORK/profile.txt"
+  echo '```'
+  echo
+  # The kernel throttles SCHED_FIFO/RR threads that use more than sched_rt_runtime_us of each
+  # period (950 ms of 1 s), all of them at once: on the VM's one CPU a late player and a long tick.
+  if dmesg 2>/dev/null | grep -qi "rt throttling"; then
+    echo "The kernel's RT throttling was activated during this boot (dmesg)."
+  else
+    echo "The kernel's RT throttling was not activated during this boot (dmesg)."
+  fi
+} >"$WORK/report.md" || fail "could not write the report"
+cat "$WORK/report.md"
+# On the same inputs (the replays above), the corrections must have tied the estimate down: its
+# final error below the uncorrected replay's. And the drift: with AICP alone no more than 1.25
+# times the uncorrected replay's (over 30 s AICP hardly moves the DDT: each correction pulls the
+# height back within a 10 s window, which the window counts, and it varied by 15 % from run to
+# run; the 300 s exp1 of `legato-sim run` shows the fall, docs/aicp.md); with the VO too, below
+# 0.85 of it.
+uncorrected=$(json_get "$WORK/configurations/imu-lo.json" final_error_m)
+uncorrected_ddt=$(json_get "$WORK/configurations/imu-lo.json" ddt_xyz)
+all=$(json_get "$WORK/configurations/${configs[-1]}.json" final_error_m)
+less "$all" "$uncorrected" \
+  || fail "replayed with its corrections the run ends $all m off, without them $uncorrected m"
 if [ "$MODE" = aicp ]; then
   OFFLINE_CONFIGS=imu-lo-aicp offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems \
     "$WORK/offline_aicp.json"
   offline_aicp=$(json_get "$WORK/offline_aicp.json" xyz)
-  note "DDT XYZ: HIL $MODE $hil cm/m, offline IMU-LO-AICP $offline_aicp cm/m, IMU-LO $offline cm/m"
-  less "$hil" "$(awk -v o="$offline" 'BEGIN { print 1.1 * o }')" \
-    || fail "with $MODE the drift $hil cm/m is worse than the IMU-LO drift $offline cm/m"
+  note "DDT XYZ: HIL $MODE $hil cm/m, this run without its corrections $uncorrected_ddt; offline IMU-LO-AICP $offline_aicp, IMU-LO $offline cm/m"
+  less "$hil" "$(awk -v o="$uncorrected_ddt" 'BEGIN { print 1.25 * o }')" \
+    || fail "with $MODE the drift $hil cm/m is more than 1.25 times the run's without corrections, $uncorrected_ddt cm/m"
 else
-  note "DDT XYZ: HIL $MODE $hil cm/m, offline IMU-LO $offline cm/m"
-  less "$hil" "$(awk -v o="$offline" 'BEGIN { print 0.85 * o }')" \
-    || fail "with $MODE the drift $hil cm/m is not below 0.85 of the IMU-LO drift $offline cm/m"
+  note "DDT XYZ: HIL $MODE $hil cm/m, this run without its corrections $uncorrected_ddt, offline IMU-LO $offline cm/m"
+  less "$hil" "$(awk -v o="$uncorrected_ddt" 'BEGIN { print 0.85 * o }')" \
+    || fail "with $MODE the drift $hil cm/m is not below 0.85 of the run's without corrections, $uncorrected_ddt cm/m"
 fi
-
-"$BIN/legato" profile "$WORK/log" | tee "$WORK/profile.txt"
+note "report: $WORK/report.md"
 note "pass"
