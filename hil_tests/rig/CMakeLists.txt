@@ -18,9 +18,9 @@ if(LEGATO_BUILD_PERCEPTION)
              COMMAND bash ${RIG}/test_aicp.sh ${CMAKE_BINARY_DIR}/bin ${RIG_WORK}/${name} ${mode})
     set_tests_properties(hil_rig_${name} PROPERTIES LABELS hil TIMEOUT 900 RUN_SERIAL ON)
   endforeach()
-  # With the VO and AICP together, the drift in the one-CPU emulated VM is not yet what it is
-  # offline (2.6-4.6 cm/m in five runs against 0.73; the VO alone passes in hil_rig_vo): label
-  # manual, out of make test, until that is understood (hil_tests/vm/README.md).
+  # With the VO and AICP together: label manual, out of make test, for CI time (about 10 minutes
+  # of VM). Its drift was 2.6-4.6 cm/m while the perception process ran at SCHED_FIFO and tripped
+  # RT throttling; under SCHED_OTHER 1.35 (hil_tests/vm/README.md, docs/aicp.md).
   set_tests_properties(hil_rig_vo_aicp PROPERTIES LABELS manual)
 endif()
 # legato with its link on, against a perception stand-in: in the one-CPU emulated VM the link's

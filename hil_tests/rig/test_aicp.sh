@@ -81,6 +81,8 @@ for _ in $(seq 600); do
   sleep 0.5
 done
 [ -f "$LSTREAM/dataset.yaml" ] || fail "no LIDAR stream after 300 s"
+# The stream opens when the player has simulated the run ahead and starts playing it.
+playback_uptime=$(cut -d' ' -f1 /proc/uptime)
 LEGATO="$BIN/legato-alloc-count" start_legato "$WORK/config.yaml" "$WORK/log"
 READER_RATE=100 READER_CHRT="chrt -f 65" start_reader "$WORK/config.yaml" "$WORK/reader.csv"
 # The perception computer under SCHED_OTHER (its link thread at FIFO 70 from its config; the AICP
@@ -165,11 +167,15 @@ mkdir -p "$WORK/configurations"
   echo '```'
   echo
   # The kernel throttles SCHED_FIFO/RR threads that use more than sched_rt_runtime_us of each
-  # period (950 ms of 1 s), all of them at once: on the VM's one CPU a late player and a long tick.
-  if dmesg 2>/dev/null | grep -qi "rt throttling"; then
-    echo "The kernel's RT throttling was activated during this boot (dmesg)."
+  # period (950 ms of 1 s), all of them at once: on the VM's one CPU a late player and a long
+  # tick. It says so once per boot; the player's simulation ahead (at SCHED_FIFO 85) can trip it.
+  throttled=$(dmesg 2>/dev/null | sed -n 's/^\[ *\([0-9.]*\)\] sched: RT throttling activated.*/\1/p' | head -1)
+  if [ -z "$throttled" ]; then
+    echo "The kernel's RT throttling was not activated in this boot (dmesg)."
+  elif less "$throttled" "$playback_uptime"; then
+    echo "The kernel's RT throttling was activated at ${throttled} s of uptime, before this run's playback began (${playback_uptime} s)."
   else
-    echo "The kernel's RT throttling was not activated during this boot (dmesg)."
+    echo "The kernel's RT throttling was activated at ${throttled} s of uptime, DURING this run's playback (from ${playback_uptime} s)."
   fi
 } >"$WORK/report.md" || fail "could not write the report"
 cat "$WORK/report.md"
