@@ -296,7 +296,7 @@ bool World::raycast(const Vec3& origin, const Vec3& dir_in, double max_range, Ra
     hit.normal[axis] = sign;
     if (b.yaw != 0.0) {
       const Vec3 local = hit.normal;
-      hit.normal = Vec3(c * local.x() - sn * local.y(), sn * local.x() + c * local.y(), 0.0);
+      hit.normal = Vec3(c * local.x() - sn * local.y(), sn * local.x() + c * local.y(), local.z());
     }
     hit.texture = b.texture;
   }

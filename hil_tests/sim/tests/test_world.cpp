@@ -149,6 +149,7 @@ TEST(World, ATurnedBoxIsHitOnItsTurnedFaces) {
   // Its top from above, and beside it where the unturned box's corner was: the floor.
   ASSERT_TRUE(w.raycast(Vec3(5.5, 0.5, 3.0), Vec3(0, 0, -1), 30.0, hit));
   EXPECT_NEAR(hit.distance, 2.0, 1e-12);
+  EXPECT_NEAR((hit.normal - Vec3::UnitZ()).norm(), 0.0, 1e-12);
   ASSERT_TRUE(w.raycast(Vec3(4.1, 0.9, 3.0), Vec3(0, 0, -1), 30.0, hit));
   EXPECT_NEAR(hit.distance, 3.0, 1e-9);
   EXPECT_NEAR((hit.normal - Vec3::UnitZ()).norm(), 0.0, 1e-12);

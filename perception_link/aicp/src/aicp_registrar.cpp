@@ -163,10 +163,6 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     for (std::size_t i = 0; i < voxels->size(); i += stride) subset->push_back((*voxels)[i]);
   }
   const Points& points = *subset;
-  // The reading's normals, turned toward its sensor at the sweep's end, for the ICP's normal
-  // check (AicpParams::min_normal_cos).
-  const PointsWithNormals::Ptr with_normal = with_normals(
-      points, params_.normal_neighbours, reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle);
   auto omega = [&] {
     return overlap(points, reference_->grid, reference_->R_w_b, reference_->p_w_b, geometry_,
                    params_);
@@ -178,6 +174,10 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     res.reference_updated = true;
     res.overlap = omega();
   }
+  // The reading's normals, turned toward its sensor at the sweep's end, for the ICP's normal
+  // check (AicpParams::min_normal_cos).
+  const PointsWithNormals::Ptr with_normal = with_normals(
+      points, params_.normal_neighbours, reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle);
   IcpResult icp;
   AicpOutcome outcome = align(*with_normal, res, icp);
   if (outcome == AicpOutcome::kResidualTooHigh && params_.reference_update_on_refusal &&
