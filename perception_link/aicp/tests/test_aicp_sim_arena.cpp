@@ -247,30 +247,44 @@ TEST(AicpSimArena, AlignsAsTheOverlapFalls) {
   EXPECT_LT(lowest_aligned, 0.45);
 }
 
-TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
-  // Farther on, the sweeps share little but walls and floor along the arena and the alignment
-  // slides along it: it must be refused (eq. 7-9 or alignability), never reported. Below 11 %
-  // overlap, with no aligned sweep to take, the reading becomes the reference.
+/// What the registrar said over a set of trials, each checked: an aligned reading within 5 cm /
+/// 1 deg of the truth at an overlap of 11 % or more, a reset only below 11 %, any other outcome a
+/// refusal by eq. 7-9 or alignability. Never a wrong pose.
+struct Verdicts {
   int refused = 0, resets = 0;
-  for (const Trial& t : trials()) {
+  double lowest_aligned = 1.0;  // overlap
+};
+
+Verdicts judge(const std::vector<Trial>& trials) {
+  Verdicts v;
+  for (const Trial& t : trials) {
     SCOPED_TRACE(trial_name(t));
     const AicpResult& r = t.result;
     if (r.outcome == AicpOutcome::kAligned) {
       EXPECT_LT(position_error(r, t.truth), 0.05);
       EXPECT_LT(rotation_error_deg(r, t.truth), 1.0);
       EXPECT_GE(r.overlap, 0.11);
+      v.lowest_aligned = std::min(v.lowest_aligned, r.overlap);
     } else if (r.outcome == AicpOutcome::kReferenceReset) {
       EXPECT_LT(r.overlap, 0.11);
-      ++resets;
+      ++v.resets;
     } else {
       EXPECT_TRUE(r.outcome == AicpOutcome::kDegenerate ||
                   r.outcome == AicpOutcome::kResidualTooHigh)
           << outcome_name(r.outcome);
-      ++refused;
+      ++v.refused;
     }
   }
-  EXPECT_GE(refused, 4);
-  EXPECT_GE(resets, 2);
+  return v;
+}
+
+TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
+  // Farther on, the sweeps share little but walls and floor along the arena and the alignment
+  // slides along it: it must be refused (eq. 7-9 or alignability), never reported. Below 11 %
+  // overlap, with no aligned sweep to take, the reading becomes the reference.
+  const Verdicts v = judge(trials());
+  EXPECT_GE(v.refused, 4);
+  EXPECT_GE(v.resets, 2);
 }
 
 TEST(AicpSimArena, AlignsFarFromTheReferenceInAClutteredYard) {
@@ -279,29 +293,14 @@ TEST(AicpSimArena, AlignsFarFromTheReferenceInAClutteredYard) {
   // the alignment is refused, never reported wrong; below 11 % the reading becomes the reference.
   const std::vector<Trial> yard =
       run_trials(storage_yard(), {8.0}, {0.0, 4.0, 8.0, 10.0, 12.0, 13.0, 14.0, 15.0, 16.0}, 51);
-  double lowest_aligned = 1.0;
-  int resets = 0;
   for (const Trial& t : yard) {
+    if (t.offset_m > 13.0) continue;
     SCOPED_TRACE(trial_name(t));
-    const AicpResult& r = t.result;
-    if (t.offset_m <= 13.0) {
-      ASSERT_EQ(r.outcome, AicpOutcome::kAligned) << outcome_name(r.outcome);
-    }
-    if (r.outcome == AicpOutcome::kAligned) {
-      EXPECT_LT(position_error(r, t.truth), 0.05);
-      EXPECT_LT(rotation_error_deg(r, t.truth), 1.0);
-      lowest_aligned = std::min(lowest_aligned, r.overlap);
-    } else if (r.outcome == AicpOutcome::kReferenceReset) {
-      EXPECT_LT(r.overlap, 0.11);
-      ++resets;
-    } else {
-      EXPECT_TRUE(r.outcome == AicpOutcome::kDegenerate ||
-                  r.outcome == AicpOutcome::kResidualTooHigh)
-          << outcome_name(r.outcome);
-    }
+    ASSERT_EQ(t.result.outcome, AicpOutcome::kAligned) << outcome_name(t.result.outcome);
   }
-  EXPECT_LT(lowest_aligned, 0.25);
-  EXPECT_GE(resets, 1);
+  const Verdicts v = judge(yard);
+  EXPECT_LT(v.lowest_aligned, 0.25);
+  EXPECT_GE(v.resets, 1);
 }
 
 TEST(AicpSimArena, TheNormalCheckRemovesTheFarSidePull) {
