@@ -34,17 +34,30 @@ PoseError pose_error_eq11(const PosePoint& e, const PosePoint& c) {
 }
 
 PoseErrorSummary pose_errors_eq11(const std::vector<PosePoint>& est,
-                                  const std::vector<PosePoint>& truth, double period_s) {
+                                  const std::vector<PosePoint>& truth, double period_s,
+                                  Eq11Frame frame) {
   check_same_length(est, truth, "pose_errors_eq11");
   PoseErrorSummary s;
   if (est.empty() || !(period_s > 0.0)) return s;
   const TimeNs t0 = truth.front().time_ns;
   const auto period_ns = static_cast<TimeNs>(std::llround(period_s * 1e9));
   TimeNs next = t0 + period_ns;
+  // kFirstSweep: the estimator's world to the map's, x_map = R_a x_est + t_a, from the first
+  // sweep's pair of poses.
+  bool anchored = frame == Eq11Frame::kTruthWorld;
+  Quat q_a = Quat::Identity();
+  Vec3 t_a = Vec3::Zero();
   for (std::size_t i = 0; i < est.size(); ++i) {
     if (truth[i].time_ns < next) continue;
     next += period_ns;
-    const PoseError e = pose_error_eq11(est[i], truth[i]);
+    if (!anchored) {
+      q_a = (truth[i].orientation * est[i].orientation.conjugate()).normalized();
+      t_a = truth[i].position - q_a * est[i].position;
+      anchored = true;
+      continue;
+    }
+    const PosePoint in_map{est[i].time_ns, q_a * est[i].position + t_a, q_a * est[i].orientation};
+    const PoseError e = pose_error_eq11(in_map, truth[i]);
     s.times_s.push_back(static_cast<double>(truth[i].time_ns - t0) * 1e-9);
     s.translation_m.push_back(e.translation_m);
     s.rotation_deg.push_back(e.rotation_deg);

@@ -49,11 +49,37 @@ TEST(PoseErrorEq11, OneEvaluationPerSweep) {
   const auto truth = circle();
   auto est = truth;
   for (std::size_t i = 0; i < est.size(); ++i) est[i].position.z() += 0.001 * 0.01 * i;  // 1 mm/s
-  const PoseErrorSummary s = pose_errors_eq11(est, truth, 4.0);  // 7.5 RPM: a sweep every 4 s
+  const PoseErrorSummary s =
+      pose_errors_eq11(est, truth, 4.0, Eq11Frame::kTruthWorld);  // 7.5 RPM: a sweep every 4 s
   EXPECT_EQ(s.count, 15);
   EXPECT_NEAR(s.translation_final_m, 0.060, 1e-9);
   EXPECT_NEAR(s.translation_max_m, 0.060, 1e-9);
   EXPECT_NEAR(s.translation_median_m, 0.032, 1e-9);  // the 8th of 4, 8, ..., 60 mm
+}
+
+TEST(PoseErrorEq11, TheFirstSweepFixesTheMapFrame) {
+  // The estimate's world is the truth's turned by 1 deg about a horizontal axis and moved, and
+  // its position drifts up by 1 mm/s. In the truth's world eq. 11 counts the tilt at every
+  // sweep; in the first sweep's frame only the drift since that sweep (4 s) remains.
+  const auto truth = circle();
+  const Quat tilt(Eigen::AngleAxisd(M_PI / 180.0, Vec3(1, 1, 0).normalized()));
+  const Vec3 moved(0.5, -0.2, 0.1);
+  auto est = truth;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const Vec3 drifted = truth[i].position + Vec3(0.0, 0.0, 0.001 * 0.01 * static_cast<double>(i));
+    est[i].position = tilt * drifted + moved;
+    est[i].orientation = tilt * truth[i].orientation;
+  }
+  const PoseErrorSummary world = pose_errors_eq11(est, truth, 4.0, Eq11Frame::kTruthWorld);
+  EXPECT_EQ(world.count, 15);
+  EXPECT_NEAR(world.rotation_median_deg, 1.0, 1e-6);
+  EXPECT_GT(world.translation_median_m, 0.5);
+  const PoseErrorSummary map = pose_errors_eq11(est, truth, 4.0, Eq11Frame::kFirstSweep);
+  EXPECT_EQ(map.count, 14);  // 8, 12, ..., 60 s: the first sweep is the anchor
+  EXPECT_NEAR(map.times_s.front(), 8.0, 1e-9);
+  EXPECT_NEAR(map.rotation_max_deg, 0.0, 1e-6);
+  EXPECT_NEAR(map.translation_final_m, 0.056, 1e-9);   // 56 s of drift since the anchor
+  EXPECT_NEAR(map.translation_median_m, 0.030, 1e-9);  // between 28 and 32 mm
 }
 
 TEST(Ate, RigidOffsetIsAlignedAway) {

@@ -114,24 +114,29 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
   }
   std::fprintf(out,
                "\n| IMU | sensors | distance m | ATE m | RPE 1 s cm | RPE 1 s deg |"
-               " eq. 11 median m / deg | eq. 11 final m / deg | vel RMS cm/s |"
-               " real-time factor |\n");
-  std::fprintf(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+               " eq. 11 median m / deg | eq. 11 final m / deg | eq. 11 in the truth's world, "
+               "median m / deg |"
+               " vel RMS cm/s | real-time factor |\n");
+  std::fprintf(out, "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& r : runs) {
     // Slower than 10x (rendering and VO, or a loaded machine): two decimals, not "0x".
     const double realtime = r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0;
     std::fprintf(out,
-                 "| %s | %s | %.1f | %.3f | %.2f | %.3f | %.3f / %.2f | %.3f / %.2f | %.2f |"
-                 " %.*fx |\n",
+                 "| %s | %s | %.1f | %.3f | %.2f | %.3f | %.3f / %.2f | %.3f / %.2f | %.3f / %.2f |"
+                 " %.2f | %.*fx |\n",
                  r.imu.c_str(), pretty_config(r.config), r.distance_m, r.ate.rmse_m,
                  100.0 * r.rpe.translation_rmse_m, r.rpe.rotation_rmse_deg,
                  r.eq11.translation_median_m, r.eq11.rotation_median_deg,
-                 r.eq11.translation_final_m, r.eq11.rotation_final_deg, 100.0 * r.velocity_rms,
-                 realtime < 10.0 ? 2 : 0, realtime);
+                 r.eq11.translation_final_m, r.eq11.rotation_final_deg,
+                 r.eq11_truth_world.translation_median_m, r.eq11_truth_world.rotation_median_deg,
+                 100.0 * r.velocity_rms, realtime < 10.0 ? 2 : 0, realtime);
   }
   std::fprintf(out,
                "\neq. 11: dT = T_e T_c^-1 at every full laser sweep (%.1f s at %.0f RPM), T_c from "
-               "the ground truth. Real-time factor: simulated / wall-clock seconds of the whole "
+               "the ground truth, in the frame the first sweep fixes (as the paper's prior map: "
+               "the estimate turned and moved onto the truth there; that sweep left out); in the "
+               "truth's world, the estimate turned about the vertical and moved onto the truth at "
+               "the start. Real-time factor: simulated / wall-clock seconds of the whole "
                "pass (simulation, estimation and, with IMU-LO-VO, rendering and VO), shared by "
                "its runs.\n",
                30.0 / sc.lidar_rpm, sc.lidar_rpm);
@@ -208,6 +213,10 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"rotation_median_deg\":" << r.eq11.rotation_median_deg
         << ",\"rotation_max_deg\":" << r.eq11.rotation_max_deg
         << ",\"rotation_final_deg\":" << r.eq11.rotation_final_deg << "}"
+        << ",\"eq11_truth_world\":{\"count\":" << r.eq11_truth_world.count
+        << ",\"translation_median_m\":" << r.eq11_truth_world.translation_median_m
+        << ",\"translation_final_m\":" << r.eq11_truth_world.translation_final_m
+        << ",\"rotation_median_deg\":" << r.eq11_truth_world.rotation_median_deg << "}"
         << ",\"dir\":\"" << run_dir_name(r) << "\""
         << ",\"correction_magnitude_m\":"
         << (r.vo.attached + r.aicp.attached > 0 ? std::to_string(r.correction_magnitude_m)

@@ -291,7 +291,10 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     r.ate = eval::absolute_trajectory_error(r.estimate, r.truth);
     r.rpe = eval::relative_pose_error(r.estimate, r.truth, 1.0);
     // Eq. 11 once per full laser sweep: half a spindle revolution (paper §V-C).
-    r.eq11 = eval::pose_errors_eq11(r.estimate, r.truth, 30.0 / scenario.lidar_rpm);
+    const double sweep_s = 30.0 / scenario.lidar_rpm;
+    r.eq11 = eval::pose_errors_eq11(r.estimate, r.truth, sweep_s, eval::Eq11Frame::kFirstSweep);
+    r.eq11_truth_world =
+        eval::pose_errors_eq11(r.estimate, r.truth, sweep_s, eval::Eq11Frame::kTruthWorld);
     r.velocity_rms =
         run.running > 0 ? std::sqrt(run.sum_v2 / static_cast<double>(run.running)) : 0.0;
     r.counters = run.est->counters();

@@ -64,8 +64,12 @@ struct RunResult {
   eval::DdtResult ddt;
   eval::AbsoluteTrajectoryError ate;
   eval::RelativePoseError rpe;  // over 1 s
-  eval::PoseErrorSummary eq11;  // one per full laser sweep (Experiment 2)
-  double velocity_rms = 0.0;    // m/s, base frame
+  // Eq. 11 once per full laser sweep (Experiment 2): in the first sweep's frame, as the paper
+  // measures it against its prior map; and in the truth's world (the estimate's world turned
+  // and moved onto it at the start), where an error of the first sweep counts at every one.
+  eval::PoseErrorSummary eq11;
+  eval::PoseErrorSummary eq11_truth_world;
+  double velocity_rms = 0.0;  // m/s, base frame
   EstimatorCounters counters;
   VoRunStatistics vo;
   AicpRunStatistics aicp;

@@ -28,10 +28,24 @@ struct PoseErrorSummary {
   std::vector<double> times_s, translation_m, rotation_deg;  // each evaluated pose
 };
 
+/// The frame in which eq. 11 compares the estimate with the correct pose.
+enum class Eq11Frame {
+  /// The truth's world, as the trajectories are given.
+  kTruthWorld,
+  /// The frame of the first sweep, as the paper's prior map fixes it (§VII-B): the first full
+  /// sweep registered against the map gives the rigid transform (rotation and translation) from
+  /// the estimator's world to the map's, and every later sweep's estimate is compared in the
+  /// map's frame. An error the estimate had at the first sweep (a tilt of its world by the IMU's
+  /// mounting residual, say) is then not counted again at every later one; the first sweep, its
+  /// error zero by construction, is left out of the summary.
+  kFirstSweep,
+};
+
 /// Eq. 11 at every `period_s` (one full laser sweep) along two trajectories sampled at the same
 /// times. Throws std::invalid_argument if they differ in length.
 PoseErrorSummary pose_errors_eq11(const std::vector<PosePoint>& est,
-                                  const std::vector<PosePoint>& truth, double period_s);
+                                  const std::vector<PosePoint>& truth, double period_s,
+                                  Eq11Frame frame);
 
 struct AbsoluteTrajectoryError {
   double rmse_m = 0.0;
