@@ -88,10 +88,11 @@ def main():
             f"{cell(f['imu-lo-vo-aicp'], 0, '{:.1f}')} ({p_vo:.1f}) | "
             f"{cell(f['imu-lo-aicp'], 1, '{:.1f}')} / {cell(f['imu-lo-vo-aicp'], 1, '{:.1f}')} |")
     text = ("Experiment 2 (Table III's logs in the simulated industrial area) beside Fig. 10: median "
-            "eq. 11 translation error over the laser sweeps, T_c from the ground truth, in the frame "
-            "the first sweep fixes (the paper aligns each sweep to a prior map; its first "
-            "registration relates the estimator's world to the map's); paper: crawling about 3 cm with and without VO, trotting "
-            "(logs 3-5) 4.9 cm on average with AICP and 3.2 cm with VO too. Correction: the mean "
+            "eq. 11 translation error over the laser sweeps, T_c from the ground truth, in the "
+            "frame the first sweep fixes (the paper aligns each sweep to a prior map; its first "
+            "registration relates the estimator's world to the map's); paper: crawling about 3 cm "
+            "with and without VO, trotting (logs 3-5) 4.9 cm on average with AICP and 3.2 cm with "
+            "VO too. Correction: the mean "
             "distance a correction moved the published position (paper: about 3 mm median while "
             "crawling).\n\n" + "\n".join(lines) + "\n")
     print(text, end="")
