@@ -19,7 +19,7 @@ namespace legato::drivers {
 namespace {
 
 DriversConfig load(const std::string& relative) {
-  return config::load_config(std::string(LEGATO_SOURCE_DIR) + "/" + relative).drivers;
+  return config::load_config(std::string(LEGATO_SOURCE_DIR "/") + relative).drivers;
 }
 
 /// A joint state that differs per joint and per step.

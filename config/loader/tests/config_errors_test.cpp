@@ -318,7 +318,7 @@ TEST(ConfigErrors, MissingFile) {
 
 TEST(ConfigErrors, BrokenFileOnDisk) {
   const std::string path =
-      std::string(LEGATO_SOURCE_DIR) + "/config/loader/tests/data/unknown_key.yaml";
+      std::string(LEGATO_SOURCE_DIR "/config/loader/tests/data/unknown_key.yaml");
   try {
     (void)load_config(path);
     FAIL() << "loaded " << path;

@@ -15,7 +15,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string source_path(const std::string& relative) {
-  return std::string(LEGATO_SOURCE_DIR) + "/" + relative;
+  return std::string(LEGATO_SOURCE_DIR "/") + relative;
 }
 
 std::string read_text(const std::string& path) {

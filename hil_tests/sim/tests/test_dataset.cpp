@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 const config::LegatoConfig& hyq() {
   static const config::LegatoConfig cfg =
-      config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+      config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   return cfg;
 }
 

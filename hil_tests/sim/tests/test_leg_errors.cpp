@@ -17,7 +17,7 @@ namespace legato::sim {
 namespace {
 
 eval::DdtResult run(const LegErrors& errors, const ImuProfile& imu, double seconds) {
-  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   Scenario sc;
   EXPECT_TRUE(make_scenario("exp1", standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
   const World world(sc.world);

@@ -48,7 +48,7 @@ struct Options {
   std::string imu = "both";
   std::uint64_t seed = 1;
   double speed = 0.0;
-  std::string config = std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml";
+  std::string config = std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml");
   std::string json;
   std::string out;
   std::string leg_errors = "all";

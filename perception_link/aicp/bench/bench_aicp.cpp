@@ -30,7 +30,7 @@ const Sweeps& sweeps() {
   static std::optional<Sweeps> cache;
   if (cache) return *cache;
   cache.emplace();
-  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   sim::Scenario sc;
   sim::make_scenario("log1", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc);
   static const sim::World world(sc.world);

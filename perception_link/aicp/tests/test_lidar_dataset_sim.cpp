@@ -19,7 +19,7 @@ namespace {
 
 TEST(LidarDatasetSim, ReadsWhatTheSimulatorRecords) {
   const config::LegatoConfig cfg =
-      config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+      config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   sim::Scenario sc;
   ASSERT_TRUE(sim::make_scenario("exp1", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
   sim::DatasetOptions o;

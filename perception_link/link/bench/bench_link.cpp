@@ -55,7 +55,7 @@ void pin_to_cpu(int cpu) {
 
 const config::LegatoConfig& hyq() {
   static const config::LegatoConfig cfg =
-      config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+      config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   return cfg;
 }
 

@@ -31,7 +31,7 @@ const RenderedSequence& sequence(int size) {
   auto it = cache.find(size);
   if (it != cache.end()) return it->second;
   RenderedSequence& r = cache[size];
-  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   sim::Scenario sc;
   sim::make_scenario("exp1", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc);
   static const sim::World world(sc.world);

@@ -45,7 +45,7 @@ struct SequenceResult {
 /// jolts (1.5 rad/s during each exposure, as after mis-timed footsteps) under a 40 ms low-light
 /// shutter: motion blur of about 20 px (paper Fig. 3).
 SequenceResult run_sequence(double seconds, Phase dark, Phase blur) {
-  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   sim::Scenario sc;
   EXPECT_TRUE(sim::make_scenario("exp1", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
   if (dark.end_s > 0.0)

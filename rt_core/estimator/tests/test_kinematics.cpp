@@ -49,7 +49,7 @@ TEST(Kinematics, HyqJacobianMatchesFiniteDifferences) { check_jacobians(test::hy
 
 TEST(Kinematics, HexapodSixJointJacobianMatchesFiniteDifferences) {
   const auto cfg =
-      config::load_config(std::string(LEGATO_SOURCE_DIR) + "/config/examples/hexapod_6x6.yaml");
+      config::load_config(std::string(LEGATO_SOURCE_DIR "/config/examples/hexapod_6x6.yaml"));
   ASSERT_EQ(cfg.robot.num_legs, 6);
   for (int l = 0; l < 6; ++l) ASSERT_EQ(cfg.robot.legs[static_cast<std::size_t>(l)].num_joints, 6);
   check_jacobians(cfg.robot, 50);

@@ -35,7 +35,7 @@ class ReplayTest : public ::testing::Test {
   void SetUp() override {
     dir_ = (fs::temp_directory_path() / ("legato_replay_" + std::to_string(getpid()))).string();
     fs::remove_all(dir_);
-    const std::string config_path = std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml";
+    const std::string config_path = std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml");
     const std::string text = read_text(config_path);
     const config::LegatoConfig cfg = config::load_config_from_string(text, config_path);
     sim::Scenario sc;
