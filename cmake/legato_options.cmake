@@ -26,13 +26,44 @@ if(NOT TARGET legato_unit_tests)
   add_custom_target(legato_unit_tests)
 endif()
 
+# What every test translation unit is compiled with. The estimator's Eigen setting is defined
+# for all of them (the tests that do not use the estimator are not changed by it) so that they
+# all have the same flags and one precompiled header serves them all.
+function(legato_test_compile_settings target)
+  target_link_libraries(${target} PRIVATE GTest::gtest Eigen3::Eigen legato_options)
+  target_compile_definitions(${target} PRIVATE
+    LEGATO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LEGATO_SHARED_DIR="${LEGATO_SHARED_DIR}"
+    EIGEN_GEMM_TO_COEFFBASED_THRESHOLD=64)
+endfunction()
+
+# legato_test_pch: the precompiled header of the tests (googletest, Eigen, the standard headers
+# most tests include), built once per build and reused by every test target (REUSE_FROM). It
+# takes about 2 of the 6 s a test translation unit costs (-O3), in each of the three builds of
+# make test. GCC refuses a header precompiled with other flags (-Winvalid-pch, an error here).
+# LEGATO_TEST_PCH=OFF compiles the tests without it.
+option(LEGATO_TEST_PCH "Compile the tests with one precompiled header" ON)
+function(legato_use_test_pch target)
+  if(NOT LEGATO_TEST_PCH)
+    return()
+  endif()
+  if(NOT TARGET legato_test_pch)
+    add_library(legato_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/test_pch.cpp)
+    legato_test_compile_settings(legato_test_pch)
+    target_precompile_headers(legato_test_pch PRIVATE
+      <gtest/gtest.h> <Eigen/Dense> <Eigen/Geometry>
+      <algorithm> <array> <cmath> <cstdint> <cstdio> <filesystem> <fstream> <limits> <memory>
+      <numbers> <optional> <random> <sstream> <string> <vector>)
+  endif()
+  target_precompile_headers(${target} REUSE_FROM legato_test_pch)
+endfunction()
+
 # legato_add_test(NAME name SOURCES ... LIBS ... LABELS ...)
 function(legato_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
-  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main legato_options)
-  target_compile_definitions(${T_NAME} PRIVATE
-    LEGATO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" LEGATO_SHARED_DIR="${LEGATO_SHARED_DIR}")
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main)
+  legato_test_compile_settings(${T_NAME})
+  legato_use_test_pch(${T_NAME})
   add_test(NAME ${T_NAME} COMMAND ${T_NAME})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 600)
