@@ -12,11 +12,11 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 "$SIM" list > "$tmp/list" || fail "list exited $?"
 for s in exp1 log1 log2 log3 log4 log5; do grep -q "^$s " "$tmp/list" || fail "list lacks $s"; done
 
-"$SIM" run --scenario exp1 --duration 30 --imu fog --seed 3 --json "$tmp/r.json" > "$tmp/out" \
-  || fail "run exited $?"
+"$SIM" run --scenario exp1 --duration 30 --imu fog --seed 3 --json "$tmp/r.json" \
+  --out "$tmp/files" > "$tmp/out" || fail "run exited $?"
 grep -q "IMU-LO" "$tmp/out" || fail "no table printed"
-"$PY" - "$tmp/r.json" <<'PYEOF' || fail "JSON shape"
-import json, sys
+"$PY" - "$tmp/r.json" "$tmp/files" <<'PYEOF' || fail "JSON shape"
+import csv, json, math, statistics, sys
 d = json.load(open(sys.argv[1]))
 assert d["scenario"] == "exp1", d
 run = d["runs"][0]
@@ -50,6 +50,24 @@ for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
     assert 0.0 < s["ms_per_alignment"] and 0.11 < s["mean_overlap"] <= 1.0, s
     assert a[0]["eq11"]["translation_median_m"] < 0.5 * run["eq11"]["translation_median_m"], (a[0], run)
     assert a[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (a[0], run)
+    # aicp_sweeps.csv: a row per sweep AICP took, its outcomes as counted in the JSON; where the
+    # ICP put the aligned sweeps is nearer the truth than the estimator's poses they came with
+    # (seed 3: median 7 against 31 mm alone, 10 against 21 mm with the VO).
+    rows = list(csv.DictReader(open(sys.argv[2] + "/fog-" + cfg + "/aicp_sweeps.csv")))
+    assert 0 < len(rows) <= s["sweeps"], (len(rows), s)
+    def count(*outcomes):
+        return sum(1 for r in rows if r["outcome"] in outcomes)
+    assert count("aligned") == s["aligned"] == sum(int(r["sent"]) for r in rows), s
+    assert count("reference_set", "reference_reset") == s["references"], s
+    assert count("residual_too_high") == s["residual_high"], s
+    assert count("degenerate") == s["degenerate"], s
+    sent = [r for r in rows if r["sent"] == "1"]
+    for r in rows:
+        for k in ("reading_error_m", "icp_error_m", "overlap"):
+            assert math.isfinite(float(r[k])) and float(r[k]) >= 0.0, r
+    before = statistics.median(float(r["reading_error_m"]) for r in sent)
+    after = statistics.median(float(r["icp_error_m"]) for r in sent)
+    assert after < 0.7 * before and after < 0.02, (cfg, before, after)
 PYEOF
 
 # Same seed, same JSON figures (the wall-clock keys aside).

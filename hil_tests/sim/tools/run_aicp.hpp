@@ -7,6 +7,7 @@
 // estimator's world at the end of the sweep, with its covariance (paper §V-C).
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "legato/aicp/aicp_registrar.hpp"
 #include "legato/aicp/odometry_track.hpp"
@@ -38,6 +39,27 @@ struct AicpRunStatistics {
   double mean_correction_m = 0.0;  // |t| of the ICP's correction of the estimator's pose
 };
 
+/// One sweep as AICP took it (aicp_sweeps.csv, docs/aicp.md): what it measured and decided, and
+/// (filled in by the run, which has the truth) how far the reading's pose and the pose AICP
+/// corrected it to were from the true one.
+struct AicpSweepRecord {
+  std::int64_t end_ns = 0;  // the sweep's last line: the time of its pose
+  aicp::AicpOutcome outcome = aicp::AicpOutcome::kTooFewPoints;
+  int points = 0;           // after the voxel grid
+  double overlap = 0.0;     // Omega
+  double keep_ratio = 0.0;  // the outlier filter's
+  int iterations = 0;
+  double residual_mean_m = 0.0, residual_q50_m = 0.0, residual_q_overlap_m = 0.0;  // eq. 7-9
+  double constraint_translation = 0.0, constraint_rotation = 0.0;  // alignability shares
+  std::uint32_t reference_id = 0;
+  bool reference_updated = false;
+  Vec3 reading_position = Vec3::Zero();  // the estimator's pose the sweep was placed with
+  Vec3 icp_position = Vec3::Zero();      // where the ICP put it, sent or not (else the reading's)
+  bool sent = false;                     // kAligned: the ICP's pose went to the estimator
+  double reading_error_m = 0.0;          // |reading - truth|, in the truth's world
+  double icp_error_m = 0.0;              // |icp - truth|
+};
+
 class RunAicp {
  public:
   RunAicp(const aicp::LidarGeometry& geometry, const aicp::AicpParams& params);
@@ -48,6 +70,8 @@ class RunAicp {
   std::optional<Correction> add_line(const aicp::LineScan& line);
   /// Statistics so far (means finalised).
   [[nodiscard]] AicpRunStatistics statistics() const;
+  /// Every sweep processed so far (the truth errors are left at 0 here).
+  [[nodiscard]] const std::vector<AicpSweepRecord>& sweeps() const { return sweeps_; }
 
  private:
   aicp::AicpParams params_;
@@ -55,6 +79,7 @@ class RunAicp {
   aicp::ScanAccumulator accumulator_;
   aicp::AicpRegistrar registrar_;
   AicpRunStatistics stats_;
+  std::vector<AicpSweepRecord> sweeps_;
   double sum_overlap_ = 0.0, sum_iterations_ = 0.0, sum_s_ = 0.0, sum_correction_ = 0.0;
   long tried_ = 0;
   std::uint32_t next_sequence_ = 1;

@@ -275,14 +275,26 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     // express the estimate in the truth's world (an attitude error of the estimate stays one).
     // Eq. 11, the plots and the TUM files then compare poses in one frame; DDT, ATE and RPE do
     // not depend on it.
+    Quat dq = Quat::Identity();
+    Vec3 dp = Vec3::Zero();
     if (!r.estimate.empty()) {
       const double dyaw =
           eval::yaw_of(r.truth.front().orientation) - eval::yaw_of(r.estimate.front().orientation);
-      const Quat dq(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
-      const Vec3 dp = r.truth.front().position - dq * r.estimate.front().position;
+      dq = Quat(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
+      dp = r.truth.front().position - dq * r.estimate.front().position;
       for (eval::PosePoint& e : r.estimate) {
         e.position = dq * e.position + dp;
         e.orientation = (dq * e.orientation).normalized();
+      }
+    }
+    if (run.aicp) {
+      // Each sweep's poses against the truth at its end, in the truth's world as above.
+      r.aicp_sweeps = run.aicp->sweeps();
+      for (AicpSweepRecord& s : r.aicp_sweeps) {
+        const double t = 1e-9 * static_cast<double>(s.end_ns - sim_specs.front().start_time_ns);
+        const Vec3 truth = motion.pose(t).position;
+        s.reading_error_m = (dq * s.reading_position + dp - truth).norm();
+        s.icp_error_m = (dq * s.icp_position + dp - truth).norm();
       }
     }
     r.duration_s = duration;

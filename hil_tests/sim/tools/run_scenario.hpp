@@ -73,6 +73,7 @@ struct RunResult {
   EstimatorCounters counters;
   VoRunStatistics vo;
   AicpRunStatistics aicp;
+  std::vector<AicpSweepRecord> aicp_sweeps;  // IMU-LO-AICP, IMU-LO-VO-AICP: every sweep
   /// Mean distance by which the applied corrections moved the published position (m per
   /// correction, from the tick before the correction reached the estimator to when its
   /// re-filtering reached the head); 0 without corrections.
