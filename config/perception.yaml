@@ -15,6 +15,12 @@ vo:                            # the VO's tuning; every key is optional (docs/vi
   min_inliers: 25
   keyframe_min_inliers: 120
 
+aicp:                          # AICP's tuning; every key is optional (docs/aicp.md)
+  # The success tests' alpha (paper eq. 7-9) at 1.5 range sigmas of the LIDAR: the simulated
+  # Hokuyo's sigma is 1 cm (its data sheet's bound; legato-sim run sets the same). The paper set
+  # 1 cm, the default, for its own Hokuyo.
+  alpha_m: 0.015
+
 # The Multisense SL on HyQ's front, looking 15 deg down (the simulated robot's). Without this
 # key a recorded sequence's own mounting is used (legato and EuRoC layouts).
 camera_in_base:

@@ -21,12 +21,15 @@ std::string load_error(const std::string& yaml) {
 
 TEST(PerceptionConfig, ShippedExampleLoads) {
   const PerceptionConfig c =
-      load_perception_config(std::string(LEGATO_SOURCE_DIR) + "/config/perception.yaml");
+      load_perception_config(std::string(LEGATO_SOURCE_DIR "/config/perception.yaml"));
   EXPECT_TRUE(c.link.enabled);
   EXPECT_EQ(c.link.source_id, 2);
   EXPECT_EQ(c.link.bind_port, 17001);
-  EXPECT_EQ(c.link.key_file, std::string(LEGATO_SOURCE_DIR) + "/config/link.key");
+  EXPECT_EQ(c.link.key_file, std::string(LEGATO_SOURCE_DIR "/config/link.key"));
   EXPECT_DOUBLE_EQ(c.vo.window_s, 2.5);
+  // AICP's alpha for the simulated Hokuyo (1.5 range sigmas, as legato-sim run); the rest default.
+  EXPECT_DOUBLE_EQ(c.aicp.alpha_m, 0.015);
+  EXPECT_DOUBLE_EQ(c.aicp.trim_min, aicp::AicpParams{}.trim_min);
   EXPECT_TRUE(c.depth_noise_from_source);
   ASSERT_TRUE(c.has_mounting);
   // The optical axis (camera z) looks forward and 15 deg down in the base frame.

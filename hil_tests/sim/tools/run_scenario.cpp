@@ -113,6 +113,12 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
   geometry.t_base_spindle = lidar_spec.t_base_spindle;
   std::unique_ptr<sim::SpinningLidar> lidar;
   std::deque<PendingLine> lines;
+  // AICP tuned to this LIDAR, as config/perception.yaml does for the HIL rig: the success tests'
+  // alpha at 1.5 range sigmas (docs/aicp.md). The paper's 1 cm was set for its Hokuyo; at the
+  // simulated one's 1 cm sigma (the data sheet's bound) the Q(Omega) of eq. 9 of a correct
+  // alignment is 1.0-1.1 cm, and log4 lost its map to the refusals.
+  aicp::AicpParams aicp_params;
+  aicp_params.alpha_m = kAicpAlphaPerRangeSigma * lidar_spec.range_sigma;
 
   std::vector<Run> runs(specs.size());
   std::vector<std::size_t> sim_of(specs.size());
@@ -137,7 +143,7 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     r.result.truth.reserve(static_cast<std::size_t>(n / 10 + 1));
     if (config_uses_aicp(specs[i].config)) {
       if (!lidar) lidar = std::make_unique<sim::SpinningLidar>(lidar_spec, world);
-      r.aicp = std::make_unique<RunAicp>(geometry, aicp::AicpParams{});
+      r.aicp = std::make_unique<RunAicp>(geometry, aicp_params);
     }
     if (config_uses_vo(specs[i].config)) {
       if (!camera) camera = std::make_unique<sim::StereoCamera>(cam_spec, world);

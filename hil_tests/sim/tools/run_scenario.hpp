@@ -81,6 +81,9 @@ struct RunResult {
   std::vector<eval::PosePoint> estimate, truth;  // 100 Hz
 };
 
+/// AICP's alpha (eq. 7-9) in a run, per range sigma of the simulated LIDAR.
+inline constexpr double kAicpAlphaPerRangeSigma = 1.5;
+
 /// The configurations a RunSpec may name.
 bool is_known_config(const std::string& config);
 bool config_uses_vo(const std::string& config);

@@ -358,28 +358,36 @@ TEST(AicpSimArena, RefusesWrongInitialGuesses) {
     double yaw_deg;
     Vec3 t;
   };
-  int refused = 0;
-  for (const Guess& g : {Guess{40.0, Vec3(1.5, 0.5, 0.0)}, Guess{90.0, Vec3::Zero()},
-                         Guess{0.0, Vec3(0.0, 2.5, 0.0)}, Guess{-25.0, Vec3(-2.0, 0.0, 0.3)},
-                         Guess{180.0, Vec3(1.0, 0.0, 0.0)}}) {
-    AicpRegistrar reg(geometry_of({}), AicpParams{});
-    ASSERT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
-    // The error turns the guess about the base, not about the world origin.
-    const Mat3 R_err = Eigen::AngleAxisd(g.yaw_deg * kDeg, Vec3::UnitZ()).toRotationMatrix();
-    const Pose guess{R_err * truth.R, truth.p + g.t};
-    const AicpResult r = reg.process(placed_with(sweep, truth, guess));
-    char what[64];
-    std::snprintf(what, sizeof what, "guess %.0f deg, %.1f m off", g.yaw_deg, g.t.norm());
-    print(what, r, truth);
-    if (r.outcome == AicpOutcome::kAligned) {
-      // Accepted only when ICP found the true pose after all.
-      EXPECT_LT(position_error(r, truth), 0.05);
-      EXPECT_LT(rotation_error_deg(r, truth), 1.0);
-    } else {
-      ++refused;
+  // With the default alpha (the paper's 1 cm) and with legato-sim run's for this LIDAR (1.5 range
+  // sigmas, docs/aicp.md), where two of the guesses pass eq. 7-9 and only the alignability test
+  // refuses them.
+  for (const double alpha : {AicpParams{}.alpha_m, 1.5 * sim::SpinningLidarSpec{}.range_sigma}) {
+    AicpParams params;
+    params.alpha_m = alpha;
+    int refused = 0;
+    for (const Guess& g : {Guess{40.0, Vec3(1.5, 0.5, 0.0)}, Guess{90.0, Vec3::Zero()},
+                           Guess{0.0, Vec3(0.0, 2.5, 0.0)}, Guess{-25.0, Vec3(-2.0, 0.0, 0.3)},
+                           Guess{180.0, Vec3(1.0, 0.0, 0.0)}}) {
+      AicpRegistrar reg(geometry_of({}), params);
+      ASSERT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
+      // The error turns the guess about the base, not about the world origin.
+      const Mat3 R_err = Eigen::AngleAxisd(g.yaw_deg * kDeg, Vec3::UnitZ()).toRotationMatrix();
+      const Pose guess{R_err * truth.R, truth.p + g.t};
+      const AicpResult r = reg.process(placed_with(sweep, truth, guess));
+      char what[64];
+      std::snprintf(what, sizeof what, "alpha %.1f mm, guess %.0f deg, %.1f m off", 1e3 * alpha,
+                    g.yaw_deg, g.t.norm());
+      print(what, r, truth);
+      if (r.outcome == AicpOutcome::kAligned) {
+        // Accepted only when ICP found the true pose after all.
+        EXPECT_LT(position_error(r, truth), 0.05);
+        EXPECT_LT(rotation_error_deg(r, truth), 1.0);
+      } else {
+        ++refused;
+      }
     }
+    EXPECT_GE(refused, 4) << "alpha " << alpha;
   }
-  EXPECT_GE(refused, 4);
 }
 
 }  // namespace
