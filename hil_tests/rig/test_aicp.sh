@@ -11,8 +11,9 @@
 # of the offline IMU-LO run's final error (AICP ties the estimate to the first cloud); replayed
 # without its corrections (the same inputs) the run ends farther off; and its drift (DDT, 10 s
 # windows) is within 1.25 times that replay's (mode aicp: between the sweeps leg odometry drifts
-# as before; the offline IMU-LO-AICP figure is reported beside it) or below 0.85 of it (mode
-# vo-aicp; rendering the camera offline in the emulated VM would take hours).
+# as before) or below 0.85 of it (mode vo-aicp). An offline IMU-LO-AICP run of the same
+# scenario is not made here (about 80 s of the emulated CPU for a figure no check used; `make
+# demo` has it).
 # The report (report.md): the configurations of Table II on this run's own inputs (IMU-LO and
 # IMU-LO-AICP; in mode vo-aicp all four), by `legato replay --without`, the perception computer's
 # figures and legato's tick latency profile; with its corrections the replay must end nearer the
@@ -191,10 +192,7 @@ all=$(json_get "$WORK/configurations/${configs[-1]}.json" final_error_m)
 less "$all" "$uncorrected" \
   || fail "replayed with its corrections the run ends $all m off, without them $uncorrected m"
 if [ "$MODE" = aicp ]; then
-  OFFLINE_CONFIGS=imu-lo-aicp offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems \
-    "$WORK/offline_aicp.json"
-  offline_aicp=$(json_get "$WORK/offline_aicp.json" xyz)
-  note "DDT XYZ: HIL $MODE $hil cm/m, this run without its corrections $uncorrected_ddt; offline IMU-LO-AICP $offline_aicp, IMU-LO $offline cm/m"
+  note "DDT XYZ: HIL $MODE $hil cm/m, this run without its corrections $uncorrected_ddt, offline IMU-LO $offline cm/m"
   less "$hil" "$(awk -v o="$uncorrected_ddt" 'BEGIN { print 1.25 * o }')" \
     || fail "with $MODE the drift $hil cm/m is more than 1.25 times the run's without corrections, $uncorrected_ddt cm/m"
 else
