@@ -36,7 +36,7 @@ assert vo[0]["correction_magnitude_m"] > 0.0, vo[0]
 # The VO windows bring the drift down (paper Table II: 3.27 -> 1.67 cm/m).
 assert vo[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (vo[0], run)
 # AICP: exp1's LIDAR at 10 RPM sweeps every 3 s; the first sweep is the reference and the others
-# align to it and reach the estimator 610 ms after their end (seed 3: 8 and 7 of 9 aligned).
+# align to it and reach the estimator 610 ms after their end (seed 3: 8 and 8 of 9 aligned).
 # Being localised against the reference, the pose error at each sweep (eq. 11) falls by more
 # than half, and the drift with it.
 for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
