@@ -44,24 +44,8 @@ std::optional<Correction> RunAicp::add_line(const aicp::LineScan& line) {
   if (res.reference_updated) ++stats_.forced_updates;
   AicpSweepRecord rec;
   rec.end_ns = reading.end_ns;
-  rec.outcome = res.outcome;
-  rec.points = res.points;
-  rec.overlap = res.overlap;
-  rec.keep_ratio = res.keep_ratio;
-  rec.iterations = res.iterations;
-  rec.residual_mean_m = res.residual_mean_m;
-  rec.residual_q50_m = res.residual_q50_m;
-  rec.residual_q_overlap_m = res.residual_q_overlap_m;
-  rec.constraint_translation = res.constraint_translation;
-  rec.constraint_rotation = res.constraint_rotation;
-  rec.reference_id = res.reference_id;
-  rec.reference_updated = res.reference_updated;
+  rec.result = res;
   rec.reading_position = reading.p_w_b;
-  rec.sent = res.outcome == aicp::AicpOutcome::kAligned;
-  const bool icp_ran = rec.sent || res.outcome == aicp::AicpOutcome::kResidualTooHigh ||
-                       res.outcome == aicp::AicpOutcome::kDegenerate;
-  rec.icp_position =
-      icp_ran ? Vec3(res.R_correction * reading.p_w_b + res.t_correction) : reading.p_w_b;
   sweeps_.push_back(rec);
   switch (res.outcome) {
     case aicp::AicpOutcome::kReferenceSet:

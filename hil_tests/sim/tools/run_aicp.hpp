@@ -39,25 +39,24 @@ struct AicpRunStatistics {
   double mean_correction_m = 0.0;  // |t| of the ICP's correction of the estimator's pose
 };
 
-/// One sweep as AICP took it (aicp_sweeps.csv, docs/aicp.md): what it measured and decided, and
-/// (filled in by the run, which has the truth) how far the reading's pose and the pose AICP
-/// corrected it to were from the true one.
+/// One sweep as AICP took it (aicp_sweeps.csv, docs/aicp.md): AICP's result, the pose the sweep
+/// was placed with and (filled in by the run, which has the truth) how far that pose and the
+/// ICP's were from the true one.
 struct AicpSweepRecord {
   std::int64_t end_ns = 0;  // the sweep's last line: the time of its pose
-  aicp::AicpOutcome outcome = aicp::AicpOutcome::kTooFewPoints;
-  int points = 0;           // after the voxel grid
-  double overlap = 0.0;     // Omega
-  double keep_ratio = 0.0;  // the outlier filter's
-  int iterations = 0;
-  double residual_mean_m = 0.0, residual_q50_m = 0.0, residual_q_overlap_m = 0.0;  // eq. 7-9
-  double constraint_translation = 0.0, constraint_rotation = 0.0;  // alignability shares
-  std::uint32_t reference_id = 0;
-  bool reference_updated = false;
+  aicp::AicpResult result;
   Vec3 reading_position = Vec3::Zero();  // the estimator's pose the sweep was placed with
-  Vec3 icp_position = Vec3::Zero();      // where the ICP put it, sent or not (else the reading's)
-  bool sent = false;                     // kAligned: the ICP's pose went to the estimator
   double reading_error_m = 0.0;          // |reading - truth|, in the truth's world
-  double icp_error_m = 0.0;              // |icp - truth|
+  double icp_error_m = 0.0;              // |icp_position() - truth|
+
+  [[nodiscard]] bool sent() const { return result.outcome == aicp::AicpOutcome::kAligned; }
+  /// Where the ICP put the sweep, sent or refused (eq. 7-9, alignability); else the reading's.
+  [[nodiscard]] Vec3 icp_position() const {
+    const bool icp_ran = sent() || result.outcome == aicp::AicpOutcome::kResidualTooHigh ||
+                         result.outcome == aicp::AicpOutcome::kDegenerate;
+    return icp_ran ? Vec3(result.R_correction * reading_position + result.t_correction)
+                   : reading_position;
+  }
 };
 
 class RunAicp {

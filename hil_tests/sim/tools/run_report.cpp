@@ -274,13 +274,15 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
          "residual_q_overlap_mm,constraint_translation,constraint_rotation,reference_id,"
          "reference_updated,sent,reading_error_m,icp_error_m\n";
     const std::int64_t t0 = r.truth.empty() ? 0 : r.truth.front().time_ns;
-    for (const AicpSweepRecord& s : r.aicp_sweeps)
-      f << 1e-9 * static_cast<double>(s.end_ns - t0) << "," << aicp::outcome_name(s.outcome) << ","
-        << s.points << "," << s.overlap << "," << s.keep_ratio << "," << s.iterations << ","
-        << 1e3 * s.residual_mean_m << "," << 1e3 * s.residual_q50_m << ","
-        << 1e3 * s.residual_q_overlap_m << "," << s.constraint_translation << ","
-        << s.constraint_rotation << "," << s.reference_id << "," << (s.reference_updated ? 1 : 0)
-        << "," << (s.sent ? 1 : 0) << "," << s.reading_error_m << "," << s.icp_error_m << "\n";
+    for (const AicpSweepRecord& s : r.aicp_sweeps) {
+      const aicp::AicpResult& a = s.result;
+      f << 1e-9 * static_cast<double>(s.end_ns - t0) << "," << aicp::outcome_name(a.outcome) << ","
+        << a.points << "," << a.overlap << "," << a.keep_ratio << "," << a.iterations << ","
+        << 1e3 * a.residual_mean_m << "," << 1e3 * a.residual_q50_m << ","
+        << 1e3 * a.residual_q_overlap_m << "," << a.constraint_translation << ","
+        << a.constraint_rotation << "," << a.reference_id << "," << (a.reference_updated ? 1 : 0)
+        << "," << (s.sent() ? 1 : 0) << "," << s.reading_error_m << "," << s.icp_error_m << "\n";
+    }
     if (!f.flush()) throw std::runtime_error("cannot write " + d + "/aicp_sweeps.csv");
   }
 }

@@ -300,7 +300,7 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
         const double t = 1e-9 * static_cast<double>(s.end_ns - sim_specs.front().start_time_ns);
         const Vec3 truth = motion.pose(t).position;
         s.reading_error_m = (dq * s.reading_position + dp - truth).norm();
-        s.icp_error_m = (dq * s.icp_position + dp - truth).norm();
+        s.icp_error_m = (dq * s.icp_position() + dp - truth).norm();
       }
     }
     r.duration_s = duration;
