@@ -52,7 +52,7 @@ for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
     assert a[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (a[0], run)
     # aicp_sweeps.csv: a row per sweep AICP took, its outcomes as counted in the JSON; where the
     # ICP put the aligned sweeps is nearer the truth than the estimator's poses they came with
-    # (seed 3: median 7 against 31 mm alone, 10 against 21 mm with the VO).
+    # (seed 3: median 8 against 30 mm alone, 10 against 21 mm with the VO).
     rows = list(csv.DictReader(open(sys.argv[2] + "/fog-" + cfg + "/aicp_sweeps.csv")))
     assert 0 < len(rows) <= s["sweeps"], (len(rows), s)
     def count(*outcomes):
