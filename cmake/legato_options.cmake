@@ -73,3 +73,16 @@ function(legato_add_test)
     add_dependencies(legato_unit_tests ${T_NAME})
   endif()
 endfunction()
+
+# legato_split_long_cases(TEST CASES): the gtest cases CASES of TEST (a googletest filter,
+# "Suite.CaseA:Suite.CaseB") run as a test of their own, TEST_long, with TEST's labels and slow;
+# TEST runs all its other cases. The release preset runs both; the asan and aarch64 presets leave
+# out the slow label, so these cases, whose long runs cost minutes under ASan + UBSan (-O1) and
+# qemu-user, run only there natively, while the code they exercise is run by the other cases.
+function(legato_split_long_cases test cases)
+  get_test_property(${test} LABELS labels)
+  get_test_property(${test} TIMEOUT timeout)
+  set_tests_properties(${test} PROPERTIES ENVIRONMENT "GTEST_FILTER=-${cases}")
+  add_test(NAME ${test}_long COMMAND ${test} --gtest_filter=${cases})
+  set_tests_properties(${test}_long PROPERTIES LABELS "${labels};slow" TIMEOUT ${timeout})
+endfunction()
