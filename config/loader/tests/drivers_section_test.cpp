@@ -97,7 +97,6 @@ constexpr int kLineMotor3 = 31;
 constexpr int kLineXsens = 23;
 constexpr int kLineCoDefaults = 26;
 constexpr int kLineCoMotor1 = 29;
-constexpr int kLineCoMotor3 = 31;
 constexpr int kLineCoTpdos = 35;
 constexpr int kLineCoObject1 = 39;
 constexpr int kLineCoTpdo1 = 40;
