@@ -13,6 +13,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 kernels="${HIL_KERNELS:-generic rt}"
 rt_exclude="${HIL_RT_EXCLUDE:-hil_rig_canopen|hil_rig_can_utils|hil_rig_vo|hil_rig_aicp}"
+# What the rig tests need but not the VM, made here on the host's cores before it boots: each
+# test run with RIG_PREPARE=1 writes its config and its offline run (rig_lib.sh's offline(), kept
+# in build/release/hil_rig_cache under a key of its inputs) and stops. In the emulated VM those
+# runs took 7-17 s each.
+bin="$PWD/build/release/bin"
+for t in estimate canopen faults vo aicp; do
+  [ -f "hil_tests/rig/test_$t.sh" ] || continue
+  [ "$t" != vo ] && [ "$t" != aicp ] || [ -x "$bin/legato-perception" ] || continue
+  RIG_PREPARE=1 bash "hil_tests/rig/test_$t.sh" "$bin" "$PWD/build/release/hil_rig/$t" >/dev/null &
+done
+prep_failed=0
+for job in $(jobs -p); do wait "$job" || prep_failed=1; done
+[ $prep_failed = 0 ] || { echo "test_hil.sh: preparing the rig tests on the host failed" >&2; exit 1; }
 for k in $kernels; do
   if [ "$k" = rt ]; then ex="$rt_exclude"; else ex='^$'; fi
   hil_tests/vm/run_in_vm.sh --kernel "$k" --share "$PWD" \

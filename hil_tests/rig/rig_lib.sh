@@ -109,10 +109,32 @@ play() {
 
 # offline CONFIG SECONDS IMU JSON: the same scenario through the estimator offline, same rate;
 # IMU-LO (or OFFLINE_CONFIGS, one configuration: its JSON is read with json_get) without the
-# camera: rendering one in the emulated VM would take hours.
+# camera: rendering one in the emulated VM would take hours. It is pure computation, so it is
+# kept in RIG_CACHE under a key of everything it depends on (the config but its per-run shm_name,
+# the arguments, the legato-sim binary): scripts/test_hil.sh makes these on the host before the
+# VM boots (prepared, below), and a test that finds none computes it here, as before.
+RIG_CACHE="${RIG_CACHE:-$(cd "$BIN/.." && pwd)/hil_rig_cache}"
 offline() {
+  local configs="${OFFLINE_CONFIGS:-imu-lo}" key
+  key=$({ grep -v '^ *shm_name:' "$1"; echo "offline $2 $3 $RATE $configs"; cat "$BIN/legato-sim"; } \
+    | sha256sum | cut -c1-32)
+  if [ -s "$RIG_CACHE/$key.json" ]; then
+    cp "$RIG_CACHE/$key.json" "$4"
+    note "offline run of $2 s: made before the VM booted ($RIG_CACHE/$key.json)"
+    return 0
+  fi
   "$BIN/legato-sim" run --scenario exp1 --duration "$2" --imu "$3" --config "$1" --rate "$RATE" \
-    --configs "${OFFLINE_CONFIGS:-imu-lo}" --json "$4" >/dev/null
+    --configs "$configs" --json "$4" >/dev/null
+  mkdir -p "$RIG_CACHE" && cp "$4" "$RIG_CACHE/$key.tmp" && mv "$RIG_CACHE/$key.tmp" "$RIG_CACHE/$key.json"
+}
+
+# prepared: with RIG_PREPARE=1 (scripts/test_hil.sh, on the host) the test ends here with what it
+# made so far, which needs neither vcan nor the VM (its config and offline run); else nothing.
+prepared() {
+  if [ "${RIG_PREPARE:-0}" = 1 ]; then
+    note "prepared on the host"
+    exit 0
+  fi
 }
 
 # check_corrections_attached LOGDIR SENT WHAT: legato (the counting build) queued all SENT

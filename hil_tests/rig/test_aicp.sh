@@ -24,28 +24,8 @@ BIN="$1" WORK="$2" MODE="${3:-aicp}" SECONDS_TO_PLAY="${4:-30}"
 # times the host's and shares the one CPU with the rig.
 HIL_RATE="${HIL_RATE:-250}"
 source "$(dirname "$0")/rig_lib.sh"
-require_vcan
 case "$MODE" in aicp | vo-aicp) ;; *) fail "mode $MODE: aicp or vo-aicp" ;; esac
 rm -rf "$WORK" && mkdir -p "$WORK"
-# The streams on the guest's tmpfs (the work folder is on the 9p share).
-LSTREAM="$(mktemp -d /tmp/legato_lidar_stream.XXXXXX)"
-CSTREAM="$(mktemp -d /tmp/legato_camera_stream.XXXXXX)"
-NS=lgt_aicp
-aicp_cleanup() {
-  cleanup
-  ip netns del "$NS" 2>/dev/null || true
-  rm -rf "$LSTREAM" "$CSTREAM"
-}
-trap aicp_cleanup EXIT
-ip netns del "$NS" 2>/dev/null || true
-ip netns add "$NS"
-ip link add lgtai0 type veth peer name lgtai1 netns "$NS"
-ip addr add 10.79.0.1/30 dev lgtai0
-ip link set lgtai0 up
-ip -n "$NS" addr add 10.79.0.2/30 dev lgtai1
-ip -n "$NS" link set lo up
-ip -n "$NS" link set lgtai1 up
-
 "$BIN/legato" keygen "$WORK/link.key" >/dev/null || fail "legato keygen"
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml"
 cat >>"$WORK/config.yaml" <<YAML
@@ -64,6 +44,28 @@ sed -e 's/^  bind_address: .*/  bind_address: 10.79.0.2/' -e 's/^  bind_port: .*
     -e 's/^  auth: blake2b/  auth: blake2b\n  thread_priority: 70/' \
     "$REPO/config/perception.yaml" >"$WORK/perception.yaml"
 grep -q "thread_priority: 70" "$WORK/perception.yaml" || fail "could not edit perception.yaml"
+
+offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+prepared
+require_vcan
+# The streams on the guest's tmpfs (the work folder is on the 9p share).
+LSTREAM="$(mktemp -d /tmp/legato_lidar_stream.XXXXXX)"
+CSTREAM="$(mktemp -d /tmp/legato_camera_stream.XXXXXX)"
+NS=lgt_aicp
+aicp_cleanup() {
+  cleanup
+  ip netns del "$NS" 2>/dev/null || true
+  rm -rf "$LSTREAM" "$CSTREAM"
+}
+trap aicp_cleanup EXIT
+ip netns del "$NS" 2>/dev/null || true
+ip netns add "$NS"
+ip link add lgtai0 type veth peer name lgtai1 netns "$NS"
+ip addr add 10.79.0.1/30 dev lgtai0
+ip link set lgtai0 up
+ip -n "$NS" addr add 10.79.0.2/30 dev lgtai1
+ip -n "$NS" link set lo up
+ip -n "$NS" link set lgtai1 up
 
 camera_args=()
 source_args=()
@@ -132,7 +134,6 @@ check_replay "$WORK/log" "$WORK/replay.out"
 
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" \
   --json "$WORK/hil.json"
-offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
 hil=$(json_get "$WORK/hil.json" ddt_xyz)
 hil_final=$(json_get "$WORK/hil.json" final_error_m)
 offline=$(json_get "$WORK/offline.json" xyz)

@@ -5,10 +5,12 @@
 #   test_canopen.sh BIN WORK [SECONDS]
 BIN="$1" WORK="$2" SECONDS_TO_PLAY="${3:-20}"
 source "$(dirname "$0")/rig_lib.sh"
-require_vcan
 rm -rf "$WORK" && mkdir -p "$WORK"
 
 make_config "$REPO/config/examples/hyq_canopen.yaml" "$WORK/config.yaml"
+offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+prepared
+require_vcan
 grep -q "protocol: canopen402" "$WORK/config.yaml" || fail "the example is not CANopen"
 start_legato "$WORK/config.yaml" "$WORK/log"
 start_reader "$WORK/config.yaml" "$WORK/reader.csv"
@@ -30,7 +32,6 @@ for bus in lf rf lh rh; do
 done
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" \
   --json "$WORK/hil.json"
-offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
 hil=$(json_get "$WORK/hil.json" ddt_xyz)
 offline=$(json_get "$WORK/offline.json" xyz)
 note "DDT XYZ: HIL $hil cm/m, offline $offline cm/m"

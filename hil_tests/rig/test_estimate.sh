@@ -7,10 +7,12 @@
 #   test_estimate.sh BIN WORK [SECONDS]
 BIN="$1" WORK="$2" SECONDS_TO_PLAY="${3:-30}"
 source "$(dirname "$0")/rig_lib.sh"
-require_vcan
 rm -rf "$WORK" && mkdir -p "$WORK"
 
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml" "${XSENS_IMU[@]}"
+offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+prepared
+require_vcan
 LEGATO="$BIN/legato-alloc-count" start_legato "$WORK/config.yaml" "$WORK/log"
 start_reader "$WORK/config.yaml" "$WORK/reader.csv"
 play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems "$WORK/truth.csv" | tee "$WORK/play.out"
@@ -32,7 +34,6 @@ grep -q "^identical: $ticks of $ticks states" "$WORK/replay.out" || fail "the re
 
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" \
   --json "$WORK/hil.json"
-offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
 hil=$(json_get "$WORK/hil.json" ddt_xyz)
 offline=$(json_get "$WORK/offline.json" xyz)
 note "DDT XYZ: HIL $hil cm/m, offline $offline cm/m"

@@ -6,12 +6,14 @@
 #   test_faults.sh BIN WORK
 BIN="$1" WORK="$2"
 source "$(dirname "$0")/rig_lib.sh"
-require_vcan
 rm -rf "$WORK" && mkdir -p "$WORK"
 SECONDS_TO_PLAY=26
 
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml" "${FOG_NOISE[@]}"
 grep -q "protocol: legato_fd" "$WORK/config.yaml" || fail "hyq.yaml's IMU is not legato_fd"
+offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" fog "$WORK/offline.json"
+prepared
+require_vcan
 start_legato "$WORK/config.yaml" "$WORK/log"
 start_reader "$WORK/config.yaml" "$WORK/reader.csv"
 play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" fog "$WORK/truth.csv" \
@@ -64,7 +66,6 @@ read -r last_status last_flags <<<"$last"
 
 # And the walk is still estimated: drift within twice the offline run without faults.
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" --json "$WORK/hil.json"
-offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" fog "$WORK/offline.json"
 hil=$(json_get "$WORK/hil.json" ddt_xyz)
 offline=$(json_get "$WORK/offline.json" xyz)
 note "DDT XYZ with faults $hil cm/m, offline without $offline cm/m"

@@ -15,26 +15,7 @@ BIN="$1" WORK="$2" SECONDS_TO_PLAY="${3:-30}"
 # the buses and legato leave it too little of the one CPU to keep up with the camera.
 HIL_RATE="${HIL_RATE:-250}"
 source "$(dirname "$0")/rig_lib.sh"
-require_vcan
 rm -rf "$WORK" && mkdir -p "$WORK"
-# The stream on the guest's tmpfs (the work folder is on the 9p share).
-STREAM="$(mktemp -d /tmp/legato_vo_stream.XXXXXX)"
-NS=lgt_vo
-vo_cleanup() {
-  cleanup
-  ip netns del "$NS" 2>/dev/null || true
-  rm -rf "$STREAM"
-}
-trap vo_cleanup EXIT
-ip netns del "$NS" 2>/dev/null || true
-ip netns add "$NS"
-ip link add lgtvo0 type veth peer name lgtvo1 netns "$NS"
-ip addr add 10.78.0.1/30 dev lgtvo0
-ip link set lgtvo0 up
-ip -n "$NS" addr add 10.78.0.2/30 dev lgtvo1
-ip -n "$NS" link set lo up
-ip -n "$NS" link set lgtvo1 up
-
 "$BIN/legato" keygen "$WORK/link.key" >/dev/null || fail "legato keygen"
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml"
 # The link's threads above the perception computer's (which stands for a computer of its own in
@@ -55,6 +36,27 @@ sed -e 's/^  bind_address: .*/  bind_address: 10.78.0.2/' -e 's/^  bind_port: .*
     -e 's/^  auth: blake2b/  auth: blake2b\n  thread_priority: 70/' \
     "$REPO/config/perception.yaml" >"$WORK/perception.yaml"
 grep -q "thread_priority: 70" "$WORK/perception.yaml" || fail "could not edit perception.yaml"
+
+offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+prepared
+require_vcan
+# The stream on the guest's tmpfs (the work folder is on the 9p share).
+STREAM="$(mktemp -d /tmp/legato_vo_stream.XXXXXX)"
+NS=lgt_vo
+vo_cleanup() {
+  cleanup
+  ip netns del "$NS" 2>/dev/null || true
+  rm -rf "$STREAM"
+}
+trap vo_cleanup EXIT
+ip netns del "$NS" 2>/dev/null || true
+ip netns add "$NS"
+ip link add lgtvo0 type veth peer name lgtvo1 netns "$NS"
+ip addr add 10.78.0.1/30 dev lgtvo0
+ip link set lgtvo0 up
+ip -n "$NS" addr add 10.78.0.2/30 dev lgtvo1
+ip -n "$NS" link set lo up
+ip -n "$NS" link set lgtvo1 up
 
 # The player renders the camera first (slow in the emulated VM), then plays: legato and
 # legato-perception start once the stream is ready, within the player's start delay.
@@ -117,7 +119,6 @@ check_replay "$WORK/log" "$WORK/replay.out"
 
 "$BIN/legato-sim" hil-compare --truth "$WORK/truth.csv" --estimate "$WORK/reader.csv" \
   --json "$WORK/hil.json"
-offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
 hil=$(json_get "$WORK/hil.json" ddt_xyz)
 offline=$(json_get "$WORK/offline.json" xyz)
 note "DDT XYZ: HIL with VO $hil cm/m, offline IMU-LO $offline cm/m"
