@@ -128,6 +128,21 @@ offline() {
   mkdir -p "$RIG_CACHE" && cp "$4" "$RIG_CACHE/$key.tmp" && mv "$RIG_CACHE/$key.tmp" "$RIG_CACHE/$key.json"
 }
 
+# prepare_play LIDAR CAMERA ARGS...: with RIG_PREPARE=1, what `legato-sim play ARGS` simulates
+# before it plays (the run, its LIDAR lines when LIDAR is 1, its camera frames when CAMERA is 1)
+# made now into ARGS' --prepared folder (`--prepare-only`, the streams into scratch folders of
+# WORK); the play in the VM then loads it instead of simulating and rendering it there. Without
+# RIG_PREPARE, nothing.
+prepare_play() {
+  local lidar="$1" camera="$2" streams=()
+  shift 2
+  [ "${RIG_PREPARE:-0}" = 1 ] || return 0
+  [ "$lidar" = 1 ] && streams+=(--lidar-stream "$WORK/prepare_lidar")
+  [ "$camera" = 1 ] && streams+=(--camera-stream "$WORK/prepare_camera")
+  "$BIN/legato-sim" play "$@" "${streams[@]}" --prepare-only >"$WORK/prepare_play.out" 2>&1 \
+    || fail "preparing the player's run: $(cat "$WORK/prepare_play.out")"
+}
+
 # prepared: with RIG_PREPARE=1 (scripts/test_hil.sh, on the host) the test ends here with what it
 # made so far, which needs neither vcan nor the VM (its config and offline run); else nothing.
 prepared() {

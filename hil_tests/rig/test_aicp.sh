@@ -46,6 +46,13 @@ sed -e 's/^  bind_address: .*/  bind_address: 10.79.0.2/' -e 's/^  bind_port: .*
 grep -q "thread_priority: 70" "$WORK/perception.yaml" || fail "could not edit perception.yaml"
 
 offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+# The player's run, LIDAR lines and (with the VO) camera frames, made before it plays: on the host
+# when prepared (scripts/test_hil.sh), else here.
+play_args=(--scenario exp1 --config "$WORK/config.yaml" --duration "$SECONDS_TO_PLAY" --imu mems
+           --rate "$RATE" --stream-tail 3 --prepared "$RIG_CACHE/play_$MODE")
+camera_spec=()
+[ "$MODE" = vo-aicp ] && camera_spec=(--camera-size 256x256 --camera-rate 5)
+prepare_play 1 "$([ "$MODE" = vo-aicp ] && echo 1 || echo 0)" "${play_args[@]}" "${camera_spec[@]}"
 prepared
 require_vcan
 # The streams on the guest's tmpfs (the work folder is on the 9p share).
@@ -70,12 +77,11 @@ ip -n "$NS" link set lgtai1 up
 camera_args=()
 source_args=()
 if [ "$MODE" = vo-aicp ]; then
-  camera_args=(--camera-stream "$CSTREAM" --camera-size 256x256 --camera-rate 5)
+  camera_args=(--camera-stream "$CSTREAM" "${camera_spec[@]}")
   source_args=(--source "$CSTREAM" --out "$WORK/windows.csv")
 fi
-chrt -f 85 "$BIN/legato-sim" play --scenario exp1 --config "$WORK/config.yaml" \
-  --duration "$SECONDS_TO_PLAY" --imu mems --truth "$WORK/truth.csv" --start-delay 4 --rate "$RATE" \
-  --lidar-stream "$LSTREAM" "${camera_args[@]}" --stream-tail 3 >"$WORK/play.out" 2>&1 &
+chrt -f 85 "$BIN/legato-sim" play "${play_args[@]}" --truth "$WORK/truth.csv" --start-delay 4 \
+  --lidar-stream "$LSTREAM" "${camera_args[@]}" >"$WORK/play.out" 2>&1 &
 PLAY_PID=$!
 PIDS+=("$PLAY_PID")
 for _ in $(seq 600); do

@@ -38,6 +38,11 @@ sed -e 's/^  bind_address: .*/  bind_address: 10.78.0.2/' -e 's/^  bind_port: .*
 grep -q "thread_priority: 70" "$WORK/perception.yaml" || fail "could not edit perception.yaml"
 
 offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+# The player's run and camera, simulated and rendered before it plays: made on the host when
+# prepared (scripts/test_hil.sh), else here (about a minute in the emulated VM).
+play_args=(--scenario exp1 --config "$WORK/config.yaml" --duration "$SECONDS_TO_PLAY" --imu mems
+           --rate "$RATE" --camera-size 256x256 --camera-rate 5 --prepared "$RIG_CACHE/play_vo")
+prepare_play 0 1 "${play_args[@]}"
 prepared
 require_vcan
 # The stream on the guest's tmpfs (the work folder is on the 9p share).
@@ -58,11 +63,10 @@ ip -n "$NS" addr add 10.78.0.2/30 dev lgtvo1
 ip -n "$NS" link set lo up
 ip -n "$NS" link set lgtvo1 up
 
-# The player renders the camera first (slow in the emulated VM), then plays: legato and
-# legato-perception start once the stream is ready, within the player's start delay.
-chrt -f 85 "$BIN/legato-sim" play --scenario exp1 --config "$WORK/config.yaml" \
-  --duration "$SECONDS_TO_PLAY" --imu mems --truth "$WORK/truth.csv" --start-delay 4 --rate "$RATE" \
-  --camera-stream "$STREAM" --camera-size 256x256 --camera-rate 5 >"$WORK/play.out" 2>&1 &
+# The player loads (or renders) the camera first, then plays: legato and legato-perception start
+# once the stream is ready, within the player's start delay.
+chrt -f 85 "$BIN/legato-sim" play "${play_args[@]}" --truth "$WORK/truth.csv" --start-delay 4 \
+  --camera-stream "$STREAM" >"$WORK/play.out" 2>&1 &
 PLAY_PID=$!
 PIDS+=("$PLAY_PID")
 for _ in $(seq 600); do

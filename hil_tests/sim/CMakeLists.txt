@@ -28,6 +28,9 @@ if(LEGATO_BUILD_TESTS)
                   LIBS legato_sim legato_config LABELS unit)
   legato_add_test(NAME sim_dataset_test SOURCES tests/test_dataset.cpp
                   LIBS legato_sim legato_config LABELS unit)
+  # legato-sim play's prepared runs (src/prepared_play.cpp): saved and loaded back.
+  legato_add_test(NAME sim_prepared_play_test SOURCES tests/test_prepared_play.cpp
+                  LIBS legato_sim LABELS unit)
   foreach(t world stereo_camera spinning_lidar)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.cpp)
       legato_add_test(NAME sim_${t}_test SOURCES tests/test_${t}.cpp LIBS legato_sim LABELS unit)

@@ -88,4 +88,18 @@ expect_error "record needs --out" record --scenario exp1 --duration 12
 expect_error "unknown command" walk
 expect_error "--configs takes imu-lo, imu-lo-vo, imu-lo-aicp and imu-lo-vo-aicp, got 'aicp'" run --configs aicp
 expect_error "--imu must be mems, fog" record --scenario exp1 --imu both --out "$tmp/d"
+expect_error "--prepare-only needs --prepared DIR" play --scenario exp1 --prepare-only
+
+# play --prepared (the HIL tests' run made on the host): saved, loaded back with the same
+# images, made anew under another seed; no bus is opened with --prepare-only.
+prep=(play --scenario exp1 --duration 12 --rate 250 --lidar-stream "$tmp/pl"
+      --camera-size 64x64 --camera-rate 2 --prepared "$tmp/prepared" --prepare-only)
+"$SIM" "${prep[@]}" --camera-stream "$tmp/pc1" > "$tmp/p1" || fail "play --prepare-only exited $?"
+grep -q "no prepared run in .*; simulated" "$tmp/p1" || fail "first prepare: $(cat "$tmp/p1")"
+"$SIM" "${prep[@]}" --camera-stream "$tmp/pc2" > "$tmp/p2" || fail "play --prepare-only exited $?"
+grep -q "the run prepared in .* loaded" "$tmp/p2" || fail "second prepare: $(cat "$tmp/p2")"
+[ "$(ls "$tmp/pc2/camera/grey" | wc -l)" -ge 20 ] || fail "the loaded run has too few images"
+diff -r "$tmp/pc1/camera/grey" "$tmp/pc2/camera/grey" > /dev/null || fail "loaded images differ"
+"$SIM" "${prep[@]}" --seed 2 --camera-stream "$tmp/pc3" > "$tmp/p3" || fail "exited $?"
+grep -q "prepared with other options" "$tmp/p3" || fail "another seed: $(cat "$tmp/p3")"
 echo "test_cli.sh: all checks passed"

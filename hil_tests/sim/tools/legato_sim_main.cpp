@@ -10,7 +10,7 @@
 //   legato-sim play   --scenario S --config FILE [--duration S] [--imu mems|fog] [--seed N]
 //                     [--truth FILE] [--start-delay S] [--fault F]... [--no-vibration]
 //                     [--rate HZ] [--camera-stream DIR [--camera-size WxH] [--camera-rate HZ]]
-//                     [--lidar-stream DIR] [--stream-tail S]
+//                     [--lidar-stream DIR] [--stream-tail S] [--prepared DIR [--prepare-only]]
 // (`run` and `play` take --rate HZ: the IMU and joint sample rate, 1000 by default.)
 //   legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]
 //
@@ -31,6 +31,7 @@
 #include "compare_hil.hpp"
 #include "legato/config/load_config.hpp"
 #include "legato/sim/dataset_writer.hpp"
+#include "legato/sim/prepared_play.hpp"
 #include "legato/sim/scenarios.hpp"
 #include "legato/sim/standing_pose.hpp"
 #include "play_can.hpp"
@@ -58,7 +59,8 @@ struct Options {
   double camera_rate = 10.0;
   std::string configs = "imu-lo,imu-lo-vo,imu-lo-aicp,imu-lo-vo-aicp";
   bool camera = true, lidar = true;
-  std::string truth, estimate, camera_stream, lidar_stream;
+  std::string truth, estimate, camera_stream, lidar_stream, prepared;
+  bool prepare_only = false;
   double start_delay_s = 0.5;
   double stream_tail_s = 0.0;
   std::vector<std::string> faults;
@@ -123,6 +125,7 @@ int usage(const std::string& why) {
       "                      [--rate HZ]   (run takes --rate too; default 1000)\n"
       "                      [--camera-stream DIR [--camera-size WxH (512x512)]\n"
       "                      [--camera-rate HZ]] [--lidar-stream DIR] [--stream-tail S]\n"
+      "                      [--prepared DIR [--prepare-only]]\n"
       "       legato-sim hil-compare --truth FILE --estimate FILE [--json FILE]\n"
       "F: imu-gap@T:D, bus-silent@T:D:BUS, bus-off@T:D:BUS, garbage@T:D:HZ, error-passive@T:D:BUS\n"
       "LIST: comma-separated of encoder, links, compliance, slips, soft, settle,\n      imu-mount, "
@@ -159,6 +162,10 @@ std::string parse(int argc, char** argv, Options& o) {
       o.lidar = false;
       continue;
     }
+    if (a == "--prepare-only") {
+      o.prepare_only = true;
+      continue;
+    }
     if (i + 1 >= argc) return "missing value for " + a;
     const std::string v = argv[++i];
     double x = 0.0;
@@ -190,6 +197,8 @@ std::string parse(int argc, char** argv, Options& o) {
       o.camera_stream = v;
     } else if (a == "--lidar-stream") {
       o.lidar_stream = v;
+    } else if (a == "--prepared") {
+      o.prepared = v;
     } else if (a == "--stream-tail") {
       if (!parse_number(v, x) || x < 0 || x > 60) return "--stream-tail must be in [0, 60] s";
       o.stream_tail_s = x;
@@ -284,23 +293,49 @@ int play(const config::LegatoConfig& cfg, const sim::Scenario& scenario, double 
   po.stream_tail_s = o.stream_tail_s;
   if (!po.lidar_stream_dir.empty() && po.lidar_stream_dir == po.camera_stream_dir)
     return usage("--lidar-stream and --camera-stream need folders of their own");
+  if (o.prepare_only && o.prepared.empty()) return usage("--prepare-only needs --prepared DIR");
   for (const std::string& text : o.faults) {
     tools::PlayFault f{};
     if (const std::string why = tools::parse_play_fault(text, cfg, f); !why.empty())
       return usage(why);
     po.faults.push_back(f);
   }
+  if (!o.prepared.empty()) {
+    // Everything the simulated run depends on: a run prepared with any other is simulated anew.
+    char key[1024];
+    const int len = std::snprintf(
+        key, sizeof key,
+        "scenario %s speed %.17g imu %s seed %llu rate %.17g duration %.17g vibration %d "
+        "camera %d %dx%d %.17g lidar %d tail %.17g config %s program %s",
+        scenario.name.c_str(), o.speed, po.imu.c_str(), static_cast<unsigned long long>(po.seed),
+        po.rate_hz, po.duration_s, po.vibration ? 1 : 0, po.camera_stream_dir.empty() ? 0 : 1,
+        po.camera_width, po.camera_height, po.camera_rate_hz, po.lidar_stream_dir.empty() ? 0 : 1,
+        po.stream_tail_s, sim::file_digest(o.config, true).c_str(),
+        sim::file_digest("/proc/self/exe", false).c_str());
+    if (len < 0 || static_cast<std::size_t>(len) >= sizeof key)
+      return usage("--prepared: the scenario's name is too long for the key");
+    po.prepared_dir = o.prepared;
+    po.prepared_key = key;
+    po.prepare_only = o.prepare_only;
+  }
   const tools::PlayResult r = tools::play_can(cfg, scenario, po);
+  if (!po.prepared_dir.empty()) {
+    if (r.prepared_loaded)
+      std::printf("legato-sim play: the run prepared in %s loaded\n", po.prepared_dir.c_str());
+    else
+      std::printf("legato-sim play: %s; simulated (%.1f s) and saved there\n",
+                  r.prepared_why.c_str(), r.render_s);
+  }
+  if (po.prepare_only) return 0;
   std::printf(
       "legato-sim play: %s %.0f s (%.2f m), %ld samples, %ld frames sent (%ld garbage), "
       "%ld send failures, %ld late ticks (max %.2f ms)\n",
       scenario.name.c_str(), duration, r.distance_m, r.samples, r.frames_sent, r.garbage_sent,
       r.send_failures, r.late_ticks, r.max_lateness_ms);
   if (!po.camera_stream_dir.empty())
-    std::printf(
-        "legato-sim play: camera stream %s: %ld frames published (simulated and rendered ahead in "
-        "%.1f s)\n",
-        po.camera_stream_dir.c_str(), r.camera_frames, r.render_s);
+    std::printf("legato-sim play: camera stream %s: %ld frames published (%s ahead in %.1f s)\n",
+                po.camera_stream_dir.c_str(), r.camera_frames,
+                r.prepared_loaded ? "loaded" : "simulated and rendered", r.render_s);
   if (!po.lidar_stream_dir.empty())
     std::printf("legato-sim play: LIDAR stream %s: %ld lines published\n",
                 po.lidar_stream_dir.c_str(), r.lidar_lines);

@@ -22,6 +22,7 @@
 #include "legato/sim/camera_rig.hpp"
 #include "legato/sim/camera_stream.hpp"
 #include "legato/sim/lidar_stream.hpp"
+#include "legato/sim/prepared_play.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/world.hpp"
 
@@ -29,13 +30,6 @@ namespace legato::tools {
 namespace {
 
 constexpr TimeNs kNs = 1'000'000'000;
-
-struct Tick {
-  ImuSample imu;
-  JointSample joints;
-  Vec3 position;
-  Quat orientation;
-};
 
 bool parse_number(const std::string& s, double& out) {
   char* end = nullptr;
@@ -59,12 +53,6 @@ void sleep_until(TimeNs t) {
   while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
 }
-
-/// A frame of the camera stream: rendered at sample `tick`, written ahead, published later.
-struct StreamFrame {
-  long tick;
-  double ambient, blur_px;
-};
 
 bool active(const PlayFault& f, double t) { return t >= f.start_s && t < f.start_s + f.duration_s; }
 
@@ -116,13 +104,12 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
   if (!o.vibration) s.vibration = sim::ImpactVibration::none();
   sim::RobotSimulator simulator(cfg.robot, cfg.nominal_q, s);
   const long n = std::lround(o.duration_s * s.rate_hz);
-  std::vector<Tick> ticks(static_cast<std::size_t>(n));
+  sim::PreparedPlay run;
   PlayResult r;
   // The camera, when streamed: rendered here from the true state (as `legato-sim record` does),
   // its images written ahead; only the rows of frames.csv are published in real time.
   std::optional<sim::CameraStreamWriter> stream;
   std::optional<sim::StereoCamera> camera;
-  std::vector<StreamFrame> stream_frames;
   sim::CameraFrame frame;
   double latency_s = 0.0;
   if (!o.camera_stream_dir.empty()) {
@@ -140,7 +127,6 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
   // does), with times from the run's start; moved onto CLOCK_MONOTONIC when published.
   std::optional<sim::LidarStreamWriter> lidar_stream;
   std::optional<sim::SpinningLidar> lidar;
-  std::vector<sim::LidarScan> lidar_lines;
   double lidar_rate_hz = 0.0;
   if (!o.lidar_stream_dir.empty()) {
     sim::SpinningLidarSpec spec;
@@ -157,7 +143,21 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     p = bp.position;
   };
   const auto render0 = std::chrono::steady_clock::now();
-  for (long k = 0; k < n; ++k) {
+  if (!o.prepared_dir.empty()) {
+    r.prepared_loaded = sim::load_prepared_play(o.prepared_dir, o.prepared_key, run,
+                                                stream ? o.camera_stream_dir : "", r.prepared_why);
+    // The key holds the duration and the rate: another sample count is a damaged file.
+    if (r.prepared_loaded && run.ticks.size() != static_cast<std::size_t>(n)) {
+      r.prepared_loaded = false;
+      r.prepared_why = "the prepared run in " + o.prepared_dir + " has another number of samples";
+      run = sim::PreparedPlay{};
+    }
+  }
+  std::vector<sim::PlayTick>& ticks = run.ticks;
+  std::vector<sim::PlayFrame>& stream_frames = run.frames;
+  std::vector<sim::LidarScan>& lidar_lines = run.lidar_lines;
+  if (!r.prepared_loaded) ticks.resize(static_cast<std::size_t>(n));
+  for (long k = 0; k < n && !r.prepared_loaded; ++k) {
     const sim::SimSample& smp = simulator.step();
     const bool streaming = static_cast<double>(k) / s.rate_hz <= o.duration_s - o.stream_tail_s;
     if (camera && streaming && k == camera_tick(static_cast<long>(stream_frames.size()))) {
@@ -174,17 +174,21 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
       lidar_lines.emplace_back();
       lidar->scan(t_line, 0, truth_pose_at, lidar_lines.back());
     }
-    Tick& t = ticks[static_cast<std::size_t>(k)];
+    sim::PlayTick& t = ticks[static_cast<std::size_t>(k)];
     t.imu = smp.imu;
     t.joints = smp.joints;
     t.position = smp.truth.position;
     t.orientation = smp.truth.orientation;
     if (k > 0)
-      r.distance_m += (t.position - ticks[static_cast<std::size_t>(k - 1)].position).norm();
+      run.distance_m += (t.position - ticks[static_cast<std::size_t>(k - 1)].position).norm();
   }
+  if (!r.prepared_loaded && !o.prepared_dir.empty())
+    sim::save_prepared_play(o.prepared_dir, o.prepared_key, run, stream ? o.camera_stream_dir : "");
+  r.distance_m = run.distance_m;
 
-  if (camera || lidar)
+  if (camera || lidar || !o.prepared_dir.empty())
     r.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - render0).count();
+  if (o.prepare_only) return r;
 
   // 2. Open the buses (sending side: no filters, no error frames).
   const drivers::DeviceEncoders encoders(cfg.drivers);
@@ -235,7 +239,7 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
       pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
       const auto latency_ns = static_cast<TimeNs>(std::llround(latency_s * 1e9));
       for (std::size_t i = 0; i < stream_frames.size(); ++i) {
-        const StreamFrame& f = stream_frames[i];
+        const sim::PlayFrame& f = stream_frames[i];
         const TimeNs capture = t0 + f.tick * period;
         for (TimeNs now = drivers::monotonic_now_ns(); now < capture + latency_ns && !abandon;
              now = drivers::monotonic_now_ns())
@@ -296,7 +300,7 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     if (late_ms > 1.0) ++r.late_ticks;
     r.max_lateness_ms = std::max(r.max_lateness_ms, late_ms);
     const double t = static_cast<double>(k) / s.rate_hz;
-    const Tick& tk = ticks[static_cast<std::size_t>(k)];
+    const sim::PlayTick& tk = ticks[static_cast<std::size_t>(k)];
     bool imu_gap = false;
     std::vector<bool> silent(buses.size(), false);
     for (std::size_t i = 0; i < o.faults.size(); ++i) {
@@ -383,7 +387,7 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     if (f == nullptr) throw std::runtime_error("cannot write " + o.truth_csv);
     std::fprintf(f, "time_ns,device_time_ns,x,y,z,qw,qx,qy,qz\n");
     for (long k = 0; k < n; ++k) {
-      const Tick& tk = ticks[static_cast<std::size_t>(k)];
+      const sim::PlayTick& tk = ticks[static_cast<std::size_t>(k)];
       const TimeNs when = t0 + k * period;  // the schedule (a gap sample was never sent)
       std::fprintf(f, "%lld,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
                    static_cast<long long>(when), static_cast<long long>(tk.imu.time_ns),

@@ -45,6 +45,12 @@ struct PlayOptions {
   // their last frames and sweeps still reaches a running estimator (it attaches corrections in
   // its ticks; a robot keeps running).
   double stream_tail_s = 0.0;
+  // `--prepared DIR`: the simulated run (samples, camera images, LIDAR lines) is loaded from
+  // prepared_dir when it holds one made under prepared_key (prepared_play.hpp), else simulated
+  // and saved there. With prepare_only, play_can returns then, without opening a bus.
+  std::string prepared_dir;
+  std::string prepared_key;
+  bool prepare_only = false;
 };
 
 struct PlayResult {
@@ -55,12 +61,15 @@ struct PlayResult {
   long late_ticks = 0;  // ticks sent more than 1 ms after their time (the player fell behind)
   double max_lateness_ms = 0.0;
   double distance_m = 0.0;
-  long camera_frames = 0;  // published to the camera stream
-  double render_s = 0.0;   // wall-clock seconds simulating the run and rendering them, ahead
-  long lidar_lines = 0;    // published to the LIDAR stream
+  long camera_frames = 0;        // published to the camera stream
+  double render_s = 0.0;         // wall-clock seconds simulating the run and rendering them, ahead
+  long lidar_lines = 0;          // published to the LIDAR stream
+  bool prepared_loaded = false;  // the run came from PlayOptions::prepared_dir
+  std::string prepared_why;      // else why not (no run there, another key, unreadable)
 };
 
-/// Simulates the whole run first (so that the real-time part only sends), then plays it.
+/// Simulates the whole run first (so that the real-time part only sends), or loads it prepared,
+/// then plays it.
 /// Throws std::runtime_error (e.g. a bus that cannot be opened).
 PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenario,
                     const PlayOptions& options);
