@@ -16,8 +16,12 @@ namespace fs = std::filesystem;
 
 constexpr char kMagic[9] = "LGTPLAY1";
 constexpr const char* kRunFile = "run.bin";
-// More than any run `play` makes (an hour at 4 kHz; a line of the Hokuyo has 1081 beams).
-constexpr std::uint64_t kMaxCount = 16'000'000;
+// The fewest bytes a sample, a camera frame and a LIDAR line take in the file: a count the rest
+// of the file cannot hold is damage, refused before anything is allocated for it.
+constexpr std::uint64_t kTickBytes =
+    static_cast<std::uint64_t>(8 + 48 + 8 + kMaxLegs * (3 * kMaxJointsPerLeg * 8 + 1) + 56);
+constexpr std::uint64_t kFrameBytes = 24;
+constexpr std::uint64_t kLineBytes = 40;
 
 class Writer {
  public:
@@ -56,7 +60,11 @@ class Writer {
 /// Reads what Writer wrote; every get is false once the file ends early.
 class Reader {
  public:
-  explicit Reader(const std::string& path) : f_(std::fopen(path.c_str(), "rb")) {}
+  explicit Reader(const std::string& path) : f_(std::fopen(path.c_str(), "rb")) {
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(path, ec);
+    size_ = ec ? 0 : static_cast<std::uint64_t>(size);
+  }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
   ~Reader() {
@@ -77,11 +85,21 @@ class Reader {
     }
     return true;
   }
-  bool bytes(void* p, std::size_t n) { return n == 0 || std::fread(p, 1, n, f_) == n; }
-  bool count(std::uint64_t& n) { return get(n) && n <= kMaxCount; }
+  bool bytes(void* p, std::size_t n) {
+    if (n == 0) return true;
+    if (std::fread(p, 1, n, f_) != n) return false;
+    read_ += n;
+    return true;
+  }
+  /// A count of records of at least `each` bytes that the rest of the file can hold.
+  bool count(std::uint64_t& n, std::uint64_t each) {
+    return get(n) && read_ <= size_ && n <= (size_ - read_) / each;
+  }
 
  private:
   std::FILE* f_;
+  std::uint64_t size_ = 0;
+  std::uint64_t read_ = 0;
 };
 
 void put_tick(Writer& w, const PlayTick& t) {
@@ -215,7 +233,7 @@ bool load_prepared_play(const std::string& dir, const std::string& key, Prepared
   };
   char magic[8];
   std::uint64_t n = 0;
-  if (!r.bytes(magic, 8) || std::string(magic, 8) != std::string(kMagic, 8) || !r.count(n))
+  if (!r.bytes(magic, 8) || std::string(magic, 8) != std::string(kMagic, 8) || !r.count(n, 1))
     return bad("not a prepared run");
   std::string stored(n, '\0');
   if (!r.bytes(stored.data(), n)) return bad("a cut-short prepared run");
@@ -223,11 +241,11 @@ bool load_prepared_play(const std::string& dir, const std::string& key, Prepared
     why = "the run in " + dir + " was prepared with other options, config or program";
     return false;
   }
-  if (!r.count(n)) return bad("a bad sample count");
+  if (!r.count(n, kTickBytes)) return bad("a bad sample count");
   run.ticks.resize(n);
   for (PlayTick& t : run.ticks)
     if (!get_tick(r, t)) return bad("a cut-short prepared run");
-  if (!r.get(run.distance_m) || !r.count(n)) return bad("a cut-short prepared run");
+  if (!r.get(run.distance_m) || !r.count(n, kFrameBytes)) return bad("a bad camera frame count");
   run.frames.resize(n);
   for (PlayFrame& f : run.frames) {
     std::int64_t tick = 0;
@@ -235,12 +253,12 @@ bool load_prepared_play(const std::string& dir, const std::string& key, Prepared
       return bad("a cut-short prepared run");
     f.tick = static_cast<long>(tick);
   }
-  if (!r.count(n)) return bad("a bad LIDAR line count");
+  if (!r.count(n, kLineBytes)) return bad("a bad LIDAR line count");
   run.lidar_lines.resize(n);
   for (LidarScan& l : run.lidar_lines) {
     std::uint64_t beams = 0;
     if (!r.get(l.start_time_ns) || !r.get(l.beam_period_ns) || !r.get(l.spindle_angle_start) ||
-        !r.get(l.spindle_rate) || !r.count(beams))
+        !r.get(l.spindle_rate) || !r.count(beams, sizeof(float)))
       return bad("a cut-short prepared run");
     l.ranges.resize(beams);
     if (!r.bytes(l.ranges.data(), beams * sizeof(float))) return bad("a cut-short prepared run");

@@ -3,6 +3,7 @@
 // and says why.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -147,13 +148,17 @@ TEST_F(PreparedPlayTest, AnotherKeyADamagedFileOrNoFolderIsNotLoaded) {
     EXPECT_FALSE(load_prepared_play(dir, "key A", back, "", why)) << len;
     EXPECT_TRUE(back.ticks.empty() && back.lidar_lines.empty()) << len;
   }
-  // A count beyond any run (a corrupted length) is refused before it is allocated.
-  std::string huge = whole;
+  // A sample count the file cannot hold (a corrupted length: a million samples, or 2^64 - 1) is
+  // refused before anything is allocated for it.
   const std::size_t count_at = 8 + 8 + std::string("key A").size();
-  for (std::size_t i = 0; i < 8; ++i) huge[count_at + i] = '\xff';
-  std::ofstream(file, std::ios::binary | std::ios::trunc) << huge;
-  EXPECT_FALSE(load_prepared_play(dir, "key A", back, "", why));
-  EXPECT_NE(why.find("count"), std::string::npos) << why;
+  for (const std::uint64_t bad_count : {std::uint64_t{1'000'000}, ~std::uint64_t{0}}) {
+    std::string damaged = whole;
+    for (std::size_t i = 0; i < 8; ++i)
+      damaged[count_at + i] = static_cast<char>((bad_count >> (8 * i)) & 0xffu);
+    std::ofstream(file, std::ios::binary | std::ios::trunc) << damaged;
+    EXPECT_FALSE(load_prepared_play(dir, "key A", back, "", why)) << bad_count;
+    EXPECT_NE(why.find("bad sample count"), std::string::npos) << why;
+  }
 
   // A run with camera frames but without their images is refused when a stream wants them.
   save_prepared_play(dir, "key A", run, "");
