@@ -18,8 +18,8 @@ constexpr char kMagic[9] = "LGTPLAY1";
 constexpr const char* kRunFile = "run.bin";
 // The fewest bytes a sample, a camera frame and a LIDAR line take in the file: a count the rest
 // of the file cannot hold is damage, refused before anything is allocated for it.
-constexpr std::uint64_t kTickBytes =
-    static_cast<std::uint64_t>(8 + 48 + 8 + kMaxLegs * (3 * kMaxJointsPerLeg * 8 + 1) + 56);
+constexpr std::uint64_t kLegBytes = 3 * kMaxJointsPerLeg * 8 + 1;
+constexpr std::uint64_t kTickBytes = 8 + 48 + 8 + kLegBytes * kMaxLegs + 56;
 constexpr std::uint64_t kFrameBytes = 24;
 constexpr std::uint64_t kLineBytes = 40;
 
