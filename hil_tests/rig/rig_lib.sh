@@ -144,7 +144,8 @@ prepare_play() {
 }
 
 # prepared: with RIG_PREPARE=1 (scripts/test_hil.sh, on the host) the test ends here with what it
-# made so far, which needs neither vcan nor the VM (its config and offline run); else nothing.
+# made so far, which needs neither vcan nor the VM (its config, its offline run and, in the VO
+# and AICP tests, its player's run); else nothing.
 prepared() {
   if [ "${RIG_PREPARE:-0}" = 1 ]; then
     note "prepared on the host"
