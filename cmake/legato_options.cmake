@@ -78,7 +78,8 @@ endfunction()
 # "Suite.CaseA:Suite.CaseB") run as a test of their own, TEST_long, with TEST's labels and slow;
 # TEST runs all its other cases. The release preset runs both; the asan and aarch64 presets leave
 # out the slow label, so these cases, whose long runs cost minutes under ASan + UBSan (-O1) and
-# qemu-user, run only there natively, while the code they exercise is run by the other cases.
+# qemu-user, run only in the native release build, and the code they exercise is run there by
+# TEST's other cases.
 function(legato_split_long_cases test cases)
   get_test_property(${test} LABELS labels)
   get_test_property(${test} TIMEOUT timeout)
