@@ -20,8 +20,7 @@ rt_exclude="${HIL_RT_EXCLUDE:-hil_rig_canopen|hil_rig_can_utils|hil_rig_vo|hil_r
 # offline runs took 7-17 s each, the players' runs 47 s (VO, 150 frames) and 12 s (AICP).
 bin="$PWD/build/release/bin"
 for t in estimate canopen faults vo aicp; do
-  [ -f "hil_tests/rig/test_$t.sh" ] || continue
-  [ "$t" != vo ] && [ "$t" != aicp ] || [ -x "$bin/legato-perception" ] || continue
+  case "$t" in vo | aicp) [ -x "$bin/legato-perception" ] || continue ;; esac
   RIG_PREPARE=1 bash "hil_tests/rig/test_$t.sh" "$bin" "$PWD/build/release/hil_rig/$t" >/dev/null &
 done
 prep_failed=0

@@ -128,6 +128,21 @@ offline() {
   mkdir -p "$RIG_CACHE" && cp "$4" "$RIG_CACHE/$key.tmp" && mv "$RIG_CACHE/$key.tmp" "$RIG_CACHE/$key.json"
 }
 
+# perception_netns NS IF PEER_IF NET: the perception computer's network, a namespace NS joined to
+# this one by a veth pair: NET.1/30 on IF here, NET.2/30 on PEER_IF in NS (an earlier NS is
+# deleted first).
+perception_netns() {
+  local ns="$1" here="$2" there="$3" net="$4"
+  ip netns del "$ns" 2>/dev/null || true
+  ip netns add "$ns"
+  ip link add "$here" type veth peer name "$there" netns "$ns"
+  ip addr add "$net.1/30" dev "$here"
+  ip link set "$here" up
+  ip -n "$ns" addr add "$net.2/30" dev "$there"
+  ip -n "$ns" link set lo up
+  ip -n "$ns" link set "$there" up
+}
+
 # prepare_play LIDAR CAMERA ARGS...: with RIG_PREPARE=1, what `legato-sim play ARGS` simulates
 # before it plays (the run, its LIDAR lines when LIDAR is 1, its camera frames when CAMERA is 1)
 # made now into ARGS' --prepared folder (`--prepare-only`, the streams into scratch folders of

@@ -51,8 +51,12 @@ offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
 play_args=(--scenario exp1 --config "$WORK/config.yaml" --duration "$SECONDS_TO_PLAY" --imu mems
            --rate "$RATE" --stream-tail 3 --prepared "$RIG_CACHE/play_$MODE")
 camera_spec=()
-[ "$MODE" = vo-aicp ] && camera_spec=(--camera-size 256x256 --camera-rate 5)
-prepare_play 1 "$([ "$MODE" = vo-aicp ] && echo 1 || echo 0)" "${play_args[@]}" "${camera_spec[@]}"
+camera_on=0
+if [ "$MODE" = vo-aicp ]; then
+  camera_spec=(--camera-size 256x256 --camera-rate 5)
+  camera_on=1
+fi
+prepare_play 1 "$camera_on" "${play_args[@]}" "${camera_spec[@]}"
 prepared
 require_vcan
 # The streams on the guest's tmpfs (the work folder is on the 9p share).
@@ -65,14 +69,7 @@ aicp_cleanup() {
   rm -rf "$LSTREAM" "$CSTREAM"
 }
 trap aicp_cleanup EXIT
-ip netns del "$NS" 2>/dev/null || true
-ip netns add "$NS"
-ip link add lgtai0 type veth peer name lgtai1 netns "$NS"
-ip addr add 10.79.0.1/30 dev lgtai0
-ip link set lgtai0 up
-ip -n "$NS" addr add 10.79.0.2/30 dev lgtai1
-ip -n "$NS" link set lo up
-ip -n "$NS" link set lgtai1 up
+perception_netns "$NS" lgtai0 lgtai1 10.79.0
 
 camera_args=()
 source_args=()

@@ -54,14 +54,7 @@ vo_cleanup() {
   rm -rf "$STREAM"
 }
 trap vo_cleanup EXIT
-ip netns del "$NS" 2>/dev/null || true
-ip netns add "$NS"
-ip link add lgtvo0 type veth peer name lgtvo1 netns "$NS"
-ip addr add 10.78.0.1/30 dev lgtvo0
-ip link set lgtvo0 up
-ip -n "$NS" addr add 10.78.0.2/30 dev lgtvo1
-ip -n "$NS" link set lo up
-ip -n "$NS" link set lgtvo1 up
+perception_netns "$NS" lgtvo0 lgtvo1 10.78.0
 
 # The player loads (or renders) the camera first, then plays: legato and legato-perception start
 # once the stream is ready, within the player's start delay.
