@@ -17,23 +17,21 @@
 #include <cerrno>
 #include <cstring>
 
+#include "bus_common.hpp"
 #include "error_frames.hpp"
 #include "socket_options.hpp"
 
 namespace legato::drivers {
 namespace {
 
-constexpr TimeNs kNsPerS = 1'000'000'000;
-
-TimeNs to_ns(const timespec& t) { return static_cast<TimeNs>(t.tv_sec) * kNsPerS + t.tv_nsec; }
+using detail::errno_text;
+using detail::to_ns;
 
 TimeNs realtime_ns() {
   timespec t{};
   clock_gettime(CLOCK_REALTIME, &t);
   return to_ns(t);
 }
-
-std::string errno_text(int err) { return std::string(std::strerror(err)); }
 
 std::uint32_t read_be32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |

@@ -18,27 +18,27 @@
 #include <cstring>
 #include <ctime>
 
+#include "bus_common.hpp"
 #include "error_frames.hpp"
 #include "socket_options.hpp"
 
 namespace legato::drivers {
 namespace {
 
-constexpr TimeNs kNsPerS = 1'000'000'000;
+using detail::errno_text;
+using detail::kNsPerS;
+using detail::to_ns;
+
 // The hardware-clock offset may only rise this fast (ns per s): the lower envelope of
 // (receive-read time - hardware stamp) follows a drifting controller clock without jumping up
 // on a frame that waited in the queue.
 constexpr TimeNs kHwOffsetCreepNsPerS = 20'000;
-
-TimeNs to_ns(const timespec& t) { return static_cast<TimeNs>(t.tv_sec) * kNsPerS + t.tv_nsec; }
 
 TimeNs clock_ns(clockid_t clock) {
   timespec t{};
   clock_gettime(clock, &t);
   return to_ns(t);
 }
-
-std::string errno_text(int err) { return std::string(std::strerror(err)); }
 
 }  // namespace
 

@@ -54,12 +54,6 @@ std::uint64_t read_unsigned(const Value& v, std::uint64_t max) {
   return static_cast<std::uint64_t>(n);
 }
 
-int read_int_in(const Value& v, long long lo, long long hi, const std::string& range_text) {
-  const long long n = v.integer();
-  if (n < lo || n > hi) v.fail("must be " + range_text + " (got " + std::to_string(n) + ")");
-  return static_cast<int>(n);
-}
-
 std::pair<double, double> read_range(const Value& v) {
   if (!v.node().IsSequence() || v.node().size() != 2) {
     v.fail("expected [min, max], got " + v.describe());

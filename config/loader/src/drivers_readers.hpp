@@ -21,9 +21,6 @@ bool read_bool(const Value& v);
 /// A whole number in [0, max], written in decimal or as 0x hex (CAN ids, masks).
 std::uint64_t read_unsigned(const Value& v, std::uint64_t max);
 
-/// A whole number in [lo, hi]; `range_text` names the range in the message.
-int read_int_in(const Value& v, long long lo, long long hi, const std::string& range_text);
-
 /// [min, max] with min < max, finite.
 std::pair<double, double> read_range(const Value& v);
 

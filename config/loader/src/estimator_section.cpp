@@ -7,13 +7,6 @@
 namespace legato::config::detail {
 namespace {
 
-/// Whole number in [lo, hi]; `range_text` describes the range in the message.
-int read_int_in(const Value& v, long long lo, long long hi, const std::string& range_text) {
-  const long long n = v.integer();
-  if (n < lo || n > hi) v.fail("must be " + range_text + " (got " + std::to_string(n) + ")");
-  return static_cast<int>(n);
-}
-
 void read_imu_noise(const MapReader& m, ImuNoiseParams& p) {
   p.gyro_noise_density =
       m.number_or("gyro_noise_density", p.gyro_noise_density, Bound::kNonNegative);

@@ -112,7 +112,7 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
       m.number_or("min_sigma_rotation_rad", p.min_sigma_rotation_rad, Bound::kPositive);
 }
 
-PerceptionConfig read_document(const YAML::Node& root, const std::string& file) {
+PerceptionConfig read_perception_document(const YAML::Node& root, const std::string& file) {
   const Value root_value(file, root, "", root.Mark().is_null() ? 1 : root.Mark().line + 1);
   if (!root.IsMap())
     root_value.fail(
@@ -184,7 +184,7 @@ PerceptionConfig load_perception_config_from_string(const std::string& yaml,
                                                     const std::string& file_name) {
   const YAML::Node root = detail::parse_one_document(yaml, file_name);
   try {
-    return read_document(root, file_name);
+    return read_perception_document(root, file_name);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file_name, e.mark.is_null() ? 0 : e.mark.line + 1, "", e.msg);
   }

@@ -293,4 +293,10 @@ void MapReader::fail_at(std::string_view key, const std::string& message) const 
   throw ConfigError(self_.file(), line_of(key), child_path(key), message);
 }
 
+int read_int_in(const Value& v, long long lo, long long hi, const std::string& range_text) {
+  const long long n = v.integer();
+  if (n < lo || n > hi) v.fail("must be " + range_text + " (got " + std::to_string(n) + ")");
+  return static_cast<int>(n);
+}
+
 }  // namespace legato::config::detail

@@ -118,4 +118,7 @@ class MapReader {
   std::vector<Entry> entries_;
 };
 
+/// A whole number in [lo, hi]; `range_text` names the range in the message.
+int read_int_in(const Value& v, long long lo, long long hi, const std::string& range_text);
+
 }  // namespace legato::config::detail

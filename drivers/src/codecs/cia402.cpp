@@ -6,16 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "codec_checks.hpp"
+
 namespace legato::drivers {
 namespace {
 
+using detail::positive;
+using detail::require;
+
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("cia402: " + what);
-}
-
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 std::uint32_t width_mask(PdoType t) {
   const int bits = 8 * pdo_type_size(t);
@@ -77,37 +76,40 @@ std::uint32_t wrap(double x, PdoType t) {
 
 void validate(const Cia402DriveConfig& c) {
   const std::string who = "node " + std::to_string(c.node_id) + ": ";
-  require(c.node_id >= 1 && c.node_id <= 127, who + "node id must be in 1..127");
-  require(c.map.direction == 1.0 || c.map.direction == -1.0, who + "direction must be +1 or -1");
-  require(positive(c.map.gear_ratio), who + "gear_ratio must be > 0");
-  require(std::isfinite(c.map.position_offset), who + "position_offset must be finite");
-  require(positive(c.counts_per_rev) && positive(c.velocity_units_per_rev_s) &&
+  require("cia402", c.node_id >= 1 && c.node_id <= 127, who + "node id must be in 1..127");
+  require("cia402", c.map.direction == 1.0 || c.map.direction == -1.0,
+          who + "direction must be +1 or -1");
+  require("cia402", positive(c.map.gear_ratio), who + "gear_ratio must be > 0");
+  require("cia402", std::isfinite(c.map.position_offset), who + "position_offset must be finite");
+  require("cia402",
+          positive(c.counts_per_rev) && positive(c.velocity_units_per_rev_s) &&
               positive(c.rated_torque_nm),
           who + "scales must be > 0");
-  require(c.num_tpdos >= 1 && c.num_tpdos <= kMaxTpdos, who + "1..4 TPDOs");
+  require("cia402", c.num_tpdos >= 1 && c.num_tpdos <= kMaxTpdos, who + "1..4 TPDOs");
   std::array<int, 4> mapped{};  // per Cia402Object
   for (int t = 0; t < c.num_tpdos; ++t) {
     const TpdoConfig& pdo = c.tpdos[static_cast<std::size_t>(t)];
-    require(pdo.cob_id <= kCanStdIdMask, who + "COB-ID out of range");
-    require(pdo.length >= 1 && pdo.length <= 8, who + "PDO length must be 1..8");
-    require(pdo.num_entries >= 1 && pdo.num_entries <= kMaxPdoEntries, who + "1..8 objects");
+    require("cia402", pdo.cob_id <= kCanStdIdMask, who + "COB-ID out of range");
+    require("cia402", pdo.length >= 1 && pdo.length <= 8, who + "PDO length must be 1..8");
+    require("cia402", pdo.num_entries >= 1 && pdo.num_entries <= kMaxPdoEntries,
+            who + "1..8 objects");
     std::uint8_t used = 0;  // bit per byte
     for (int e = 0; e < pdo.num_entries; ++e) {
       const PdoEntry& entry = pdo.entries[static_cast<std::size_t>(e)];
       const int size = pdo_type_size(entry.type);
-      require(entry.offset + size <= pdo.length, who + "an object does not fit its PDO");
+      require("cia402", entry.offset + size <= pdo.length, who + "an object does not fit its PDO");
       const auto bits = static_cast<std::uint8_t>(((1u << size) - 1u) << entry.offset);
-      require((used & bits) == 0, who + "objects overlap");
+      require("cia402", (used & bits) == 0, who + "objects overlap");
       used |= bits;
-      require(entry.object != Cia402Object::kStatusword || entry.type == PdoType::kUint16,
+      require("cia402", entry.object != Cia402Object::kStatusword || entry.type == PdoType::kUint16,
               who + "statusword must be uint16");
       ++mapped[static_cast<std::size_t>(entry.object)];
     }
   }
   for (int o = 0; o < 4; ++o) {
-    require(mapped[static_cast<std::size_t>(o)] <= 1, who + "an object is mapped twice");
+    require("cia402", mapped[static_cast<std::size_t>(o)] <= 1, who + "an object is mapped twice");
   }
-  require(mapped[0] == 1 && mapped[1] == 1 && mapped[2] == 1,
+  require("cia402", mapped[0] == 1 && mapped[1] == 1 && mapped[2] == 1,
           who + "position, velocity and torque must each be mapped");
 }
 
@@ -117,7 +119,7 @@ Cia402Decoder::Cia402Decoder(std::span<const Cia402DriveConfig> drives, int bus)
   for (const Cia402DriveConfig& c : drives) {
     if (c.map.bus != bus) continue;
     validate(c);
-    require(num_drives_ < kMaxDrivesPerBus, "too many drives on one bus");
+    require("cia402", num_drives_ < kMaxDrivesPerBus, "too many drives on one bus");
     const int index = num_drives_++;
     Drive& d = drives_[static_cast<std::size_t>(index)];
     d.map = c.map;
@@ -127,7 +129,7 @@ Cia402Decoder::Cia402Decoder(std::span<const Cia402DriveConfig> drives, int bus)
     for (int t = 0; t < c.num_tpdos; ++t) {
       const TpdoConfig& pdo = c.tpdos[static_cast<std::size_t>(t)];
       for (int p = 0; p < num_pdos_; ++p) {
-        require(pdos_[static_cast<std::size_t>(p)].config.cob_id != pdo.cob_id,
+        require("cia402", pdos_[static_cast<std::size_t>(p)].config.cob_id != pdo.cob_id,
                 "two TPDOs share COB-ID " + std::to_string(pdo.cob_id));
       }
       pdos_[static_cast<std::size_t>(num_pdos_++)] = {pdo, index};

@@ -5,6 +5,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "codec_checks.hpp"
 #include "legato/common/crc32c.hpp"
 #include "legato/drivers/codecs/byte_order.hpp"
 #include "legato/drivers/codecs/legato_fd_imu_frame.hpp"
@@ -13,8 +14,7 @@ namespace legato::drivers {
 namespace {
 
 using common::crc32c;
-
-using namespace legato_fd;
+using detail::within;
 
 /// Reads three float32 at `p`; false when any is NaN or infinite.
 bool load_vec3(const std::uint8_t* p, Vec3& v) {
@@ -25,10 +25,6 @@ bool load_vec3(const std::uint8_t* p, Vec3& v) {
     v[i] = static_cast<double>(x);
   }
   return finite;
-}
-
-bool within(const Vec3& v, double limit) {
-  return std::abs(v.x()) <= limit && std::abs(v.y()) <= limit && std::abs(v.z()) <= limit;
 }
 
 /// float32 of `x`; beyond float's range the infinity IEEE rounding gives (a plain conversion of
@@ -44,7 +40,7 @@ void store_vec3(std::uint8_t* p, const Vec3& v) {
   for (Eigen::Index i = 0; i < 3; ++i) bytes::store_le_f32(p + 4 * i, to_f32(v[i]));
 }
 
-std::uint32_t frame_crc(const std::uint8_t* data) { return crc32c({data, kCrc}); }
+std::uint32_t frame_crc(const std::uint8_t* data) { return crc32c({data, legato_fd::kCrc}); }
 
 }  // namespace
 
@@ -67,24 +63,24 @@ Decoded LegatoFdImuDecoder::decode(const CanFrame& frame, ImuReading& out) noexc
     ++counters_.unknown_id;
     return Decoded::kRefused;
   }
-  if (!frame.fd || frame.len != kFrameLength) {
+  if (!frame.fd || frame.len != legato_fd::kFrameLength) {
     ++counters_.wrong_length;
     return Decoded::kRefused;
   }
   const std::uint8_t* d = frame.data.data();
-  if (bytes::load_le32(d + kCrc) != frame_crc(d)) {
+  if (bytes::load_le32(d + legato_fd::kCrc) != frame_crc(d)) {
     ++counters_.bad_crc;
     return Decoded::kRefused;
   }
-  if (d[kVersionByte] != kVersion || d[kReserved] != 0 || d[kReserved + 1] != 0 ||
-      d[kReserved + 2] != 0) {
+  if (d[legato_fd::kVersionByte] != legato_fd::kVersion || d[legato_fd::kReserved] != 0 ||
+      d[legato_fd::kReserved + 1] != 0 || d[legato_fd::kReserved + 2] != 0) {
     ++counters_.bad_format;
     return Decoded::kRefused;
   }
   Vec3 rate;
   Vec3 force;
-  const bool finite_rate = load_vec3(d + kAngularRate, rate);
-  const bool finite_force = load_vec3(d + kSpecificForce, force);
+  const bool finite_rate = load_vec3(d + legato_fd::kAngularRate, rate);
+  const bool finite_force = load_vec3(d + legato_fd::kSpecificForce, force);
   if (!finite_rate || !finite_force) {
     ++counters_.non_finite;
     return Decoded::kRefused;
@@ -93,14 +89,14 @@ Decoded LegatoFdImuDecoder::decode(const CanFrame& frame, ImuReading& out) noexc
     ++counters_.out_of_range;
     return Decoded::kRefused;
   }
-  const std::uint32_t status = bytes::load_le32(d + kStatus);
+  const std::uint32_t status = bytes::load_le32(d + legato_fd::kStatus);
   if ((status & config_.refuse_status_mask) != 0) {
     ++counters_.device_fault;
     return Decoded::kRefused;
   }
 
-  const std::uint32_t sequence = bytes::load_le32(d + kSequence);
-  const std::uint64_t time_ns = bytes::load_le64(d + kSampleTime);
+  const std::uint32_t sequence = bytes::load_le32(d + legato_fd::kSequence);
+  const std::uint64_t time_ns = bytes::load_le64(d + legato_fd::kSampleTime);
   std::uint32_t lost = 0;
   if (have_last_) {
     // Modular distance: a counter that wrapped is still ahead; one more than half the range
@@ -147,16 +143,16 @@ CanFrame LegatoFdImuEncoder::encode(const LegatoFdImuSample& s, TimeNs rx_time_n
   f.extended = config_.extended_id;
   f.fd = true;
   f.bitrate_switch = true;
-  f.len = static_cast<std::uint8_t>(kFrameLength);
+  f.len = static_cast<std::uint8_t>(legato_fd::kFrameLength);
   f.rx_time_ns = rx_time_ns;
   std::uint8_t* d = f.data.data();
-  store_vec3(d + kAngularRate, s.angular_rate);
-  store_vec3(d + kSpecificForce, s.specific_force);
-  bytes::store_le32(d + kSequence, s.sequence);
-  bytes::store_le64(d + kSampleTime, s.sample_time_ns);
-  bytes::store_le32(d + kStatus, s.status);
-  d[kVersionByte] = kVersion;
-  bytes::store_le32(d + kCrc, frame_crc(d));
+  store_vec3(d + legato_fd::kAngularRate, s.angular_rate);
+  store_vec3(d + legato_fd::kSpecificForce, s.specific_force);
+  bytes::store_le32(d + legato_fd::kSequence, s.sequence);
+  bytes::store_le64(d + legato_fd::kSampleTime, s.sample_time_ns);
+  bytes::store_le32(d + legato_fd::kStatus, s.status);
+  d[legato_fd::kVersionByte] = legato_fd::kVersion;
+  bytes::store_le32(d + legato_fd::kCrc, frame_crc(d));
   return f;
 }
 

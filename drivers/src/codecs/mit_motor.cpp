@@ -5,30 +5,30 @@
 #include <stdexcept>
 #include <string>
 
+#include "codec_checks.hpp"
 #include "legato/drivers/codecs/byte_order.hpp"
 
 namespace legato::drivers {
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("mit: " + what);
-}
+using detail::positive;
+using detail::require;
 
 bool valid_range(double lo, double hi) { return std::isfinite(lo) && std::isfinite(hi) && lo < hi; }
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 void validate(const MitMotorConfig& c) {
   const std::string who = "motor " + std::to_string(c.motor_id) + ": ";
-  require(valid_range(c.position_min, c.position_max), who + "position range is empty");
-  require(valid_range(c.velocity_min, c.velocity_max), who + "velocity range is empty");
-  require(valid_range(c.effort_min, c.effort_max), who + "effort range is empty");
-  require(c.map.direction == 1.0 || c.map.direction == -1.0, who + "direction must be +1 or -1");
-  require(positive(c.map.gear_ratio), who + "gear_ratio must be > 0");
-  require(std::isfinite(c.map.position_offset), who + "position_offset must be finite");
-  require(positive(c.kt_nm_per_a) && positive(c.motor_gear_ratio),
+  require("mit", valid_range(c.position_min, c.position_max), who + "position range is empty");
+  require("mit", valid_range(c.velocity_min, c.velocity_max), who + "velocity range is empty");
+  require("mit", valid_range(c.effort_min, c.effort_max), who + "effort range is empty");
+  require("mit", c.map.direction == 1.0 || c.map.direction == -1.0,
+          who + "direction must be +1 or -1");
+  require("mit", positive(c.map.gear_ratio), who + "gear_ratio must be > 0");
+  require("mit", std::isfinite(c.map.position_offset), who + "position_offset must be finite");
+  require("mit", positive(c.kt_nm_per_a) && positive(c.motor_gear_ratio),
           who + "kt_nm_per_a and motor_gear_ratio must be > 0");
-  require(c.reply_length == 6 || c.reply_length == 8, who + "reply_length must be 6 or 8");
-  require(c.reply_can_id <= kCanStdIdMask, who + "reply_can_id out of range");
+  require("mit", c.reply_length == 6 || c.reply_length == 8, who + "reply_length must be 6 or 8");
+  require("mit", c.reply_can_id <= kCanStdIdMask, who + "reply_can_id out of range");
 }
 
 /// Effort units -> drive output torque (N m).
@@ -51,10 +51,10 @@ MitDecoder::MitDecoder(std::span<const MitMotorConfig> motors, int bus) {
   for (const MitMotorConfig& m : motors) {
     if (m.map.bus != bus) continue;
     validate(m);
-    require(num_drives_ < kMaxDrivesPerBus, "too many drives on one bus");
+    require("mit", num_drives_ < kMaxDrivesPerBus, "too many drives on one bus");
     for (int i = 0; i < num_drives_; ++i) {
       const MitMotorConfig& other = drives_[static_cast<std::size_t>(i)].config;
-      require(other.reply_can_id != m.reply_can_id || other.motor_id != m.motor_id,
+      require("mit", other.reply_can_id != m.reply_can_id || other.motor_id != m.motor_id,
               "two drives reply with motor id " + std::to_string(m.motor_id) + " on one id");
     }
     Drive& d = drives_[static_cast<std::size_t>(num_drives_++)];

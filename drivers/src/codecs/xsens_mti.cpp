@@ -6,10 +6,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "codec_checks.hpp"
 #include "legato/drivers/codecs/byte_order.hpp"
 
 namespace legato::drivers {
 namespace {
+
+using detail::positive;
+using detail::require;
+using detail::within;
 
 // Payload length of each part, in the order of XsensMtiDecoder::Part (MT CAN message tables).
 constexpr std::array<std::uint8_t, 5> kPartLength = {4, 2, 4, 6, 6};
@@ -21,10 +26,6 @@ Vec3 load_vec3(const std::uint8_t* p, double scale) {
   return {bytes::as_int16(bytes::load_be16(p)) * scale,
           bytes::as_int16(bytes::load_be16(p + 2)) * scale,
           bytes::as_int16(bytes::load_be16(p + 4)) * scale};
-}
-
-bool within(const Vec3& v, double limit) {
-  return std::abs(v.x()) <= limit && std::abs(v.y()) <= limit && std::abs(v.z()) <= limit;
 }
 
 /// Nearest LSB, saturated to int16; NaN sends 0 (the simulator never asks for one).
@@ -39,24 +40,19 @@ void store_vec3(std::uint8_t* p, const Vec3& v, double scale) {
   for (Eigen::Index i = 0; i < 3; ++i) bytes::store_be16(p + 2 * i, quantize(v[i], scale));
 }
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("xsens_mti: " + what);
-}
-
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
-
 }  // namespace
 
 XsensMtiDecoder::XsensMtiDecoder(const XsensMtiConfig& config, double rate_hz)
     : config_(config), period_ns_(rate_hz > 0.0 ? 1e9 / rate_hz : 0.0) {
-  require(positive(rate_hz), "rate_hz must be > 0");
-  require(positive(config.rate_of_turn_scale) && positive(config.acceleration_scale),
+  require("xsens_mti", positive(rate_hz), "rate_hz must be > 0");
+  require("xsens_mti", positive(config.rate_of_turn_scale) && positive(config.acceleration_scale),
           "scales must be > 0");
-  require(config.sample_time_tick_ns > 0, "sample_time_tick_ns must be > 0");
-  require(config.sample_time_wrap_ticks >= 2 &&
+  require("xsens_mti", config.sample_time_tick_ns > 0, "sample_time_tick_ns must be > 0");
+  require("xsens_mti",
+          config.sample_time_wrap_ticks >= 2 &&
               config.sample_time_wrap_ticks <= (std::uint64_t{1} << 32),
           "sample_time_wrap_ticks must be in 2..2^32");
-  require(positive(config.max_angular_rate) && positive(config.max_specific_force),
+  require("xsens_mti", positive(config.max_angular_rate) && positive(config.max_specific_force),
           "limits must be > 0");
 
   ids_ = {config.sample_time_id, config.group_counter_id, config.status_word_id,
@@ -67,15 +63,15 @@ XsensMtiDecoder::XsensMtiDecoder(const XsensMtiConfig& config, double rate_hz)
   if (config.use_status_word) required_ |= bit(kStatusWord);
 
   const std::uint32_t mask = config.extended_ids ? kCanExtIdMask : kCanStdIdMask;
-  require(config.error_id <= mask, "error id out of range");
+  require("xsens_mti", config.error_id <= mask, "error id out of range");
   bool have_lead = false;
   for (int p = 0; p < kNumParts; ++p) {
     if ((required_ & bit(p)) == 0) continue;
     const std::uint32_t id = ids_[static_cast<std::size_t>(p)];
-    require(id <= mask, "id out of range");
-    require(id != config.error_id, "a part shares the error id");
+    require("xsens_mti", id <= mask, "id out of range");
+    require("xsens_mti", id != config.error_id, "a part shares the error id");
     for (int q = 0; q < p; ++q) {
-      require((required_ & bit(q)) == 0 || ids_[static_cast<std::size_t>(q)] != id,
+      require("xsens_mti", (required_ & bit(q)) == 0 || ids_[static_cast<std::size_t>(q)] != id,
               "two parts share an id");
     }
     if (!have_lead || id < ids_[lead_]) lead_ = static_cast<Part>(p);
@@ -270,9 +266,10 @@ Decoded XsensMtiDecoder::complete(const CanFrame& frame, ImuReading& out) noexce
 // Encoder
 
 XsensMtiEncoder::XsensMtiEncoder(const XsensMtiConfig& config) : config_(config) {
-  require(positive(config.rate_of_turn_scale) && positive(config.acceleration_scale),
+  require("xsens_mti", positive(config.rate_of_turn_scale) && positive(config.acceleration_scale),
           "scales must be > 0");
-  require(config.sample_time_wrap_ticks >= 2 &&
+  require("xsens_mti",
+          config.sample_time_wrap_ticks >= 2 &&
               config.sample_time_wrap_ticks <= (std::uint64_t{1} << 32),
           "sample_time_wrap_ticks must be in 2..2^32");
 }

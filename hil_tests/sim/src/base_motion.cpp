@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "legato/sim/world.hpp"
 
 namespace legato::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kKnot = 0.01;  // s
 
 /// Smooth step r(s) = s^3 (10 - 15 s + 6 s^2) on [0, 1] and its integral.
@@ -123,7 +123,7 @@ Vec3 BaseMotion::horizontal_position(double t) const {
 BasePose BaseMotion::pose(double t) const {
   const double a = activity(t);
   const double yaw = heading(t);
-  const double w = 2.0 * kPi * spec_.gait_frequency_hz;
+  const double w = 2.0 * std::numbers::pi * spec_.gait_frequency_hz;
   const double phase = w * std::max(0.0, t - spec_.stand_duration_s);
 
   BasePose p;

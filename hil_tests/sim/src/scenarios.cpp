@@ -1,11 +1,10 @@
 #include "legato/sim/scenarios.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace legato::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 /// Walk `distance` at `speed` (negative: backwards) then hold still for `pause_s`.
 void walk(std::vector<MotionSegment>& plan, double distance, double speed, double pause_s) {
@@ -93,7 +92,7 @@ Scenario industrial_log(const LogRow& row, double height, double trot_speed) {
     double heading_sign = 1.0;
     while (plan_length(plan) < t_walk) {
       walk(plan, run_length, speed, 1.0);
-      turn(plan, heading_sign * kPi, 0.3, 1.0);  // turn in place (Fig. 3)
+      turn(plan, heading_sign * std::numbers::pi, 0.3, 1.0);  // turn in place (Fig. 3)
       heading_sign = -heading_sign;
     }
   }

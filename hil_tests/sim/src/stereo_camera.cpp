@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 
 namespace legato::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxRayRange = 30.0;  // m: beyond the arenas' diagonals
 constexpr int kMaxBlurSamples = 64;    // bound on the cost of a very fast turn
 
@@ -27,9 +27,9 @@ class Gaussian {
     const double u1 = (static_cast<double>(bits >> 32) + 1.0) * 0x1.0p-32;
     const double u2 = static_cast<double>(bits & 0xffffffffULL) * 0x1.0p-32;
     const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * kPi * u2);
+    spare_ = r * std::sin(2.0 * std::numbers::pi * u2);
     has_spare_ = true;
-    return r * std::cos(2.0 * kPi * u2);
+    return r * std::cos(2.0 * std::numbers::pi * u2);
   }
 
  private:
@@ -59,7 +59,7 @@ float bilinear(const std::vector<float>& img, int w, int h, double x, double y) 
 StereoCameraSpec::StereoCameraSpec() {
   // Base frame x forward, y left, z up; optical frame x right, y down, z forward. The head looks
   // ahead, pitched 15 deg down (paper §III: the Multisense SL on HyQ's front).
-  const double pitch = 15.0 * kPi / 180.0;
+  const double pitch = 15.0 * std::numbers::pi / 180.0;
   const Vec3 z_cam(std::cos(pitch), 0.0, -std::sin(pitch));  // optical axis
   const Vec3 x_cam(0.0, -1.0, 0.0);                          // image right = base right
   const Vec3 y_cam = z_cam.cross(x_cam);                     // image down

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "legato/sim/world.hpp"
 
 namespace legato::sim {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 double min_jerk(double s) { return s * s * s * (10 - 15 * s + 6 * s * s); }
 }  // namespace
 
@@ -88,7 +88,8 @@ FootState TrotGait::foot_position_only(int leg, double t) const {
   const Vec3 a = foothold(leg, standing_stride ? -1 : stride);
   const Vec3 b = foothold(leg, stride + 1);
   s.position_world = a + (b - a) * min_jerk(sigma);
-  s.position_world.z() += spec_.swing_height * std::sin(kPi * sigma) * std::sin(kPi * sigma);
+  s.position_world.z() +=
+      spec_.swing_height * std::sin(std::numbers::pi * sigma) * std::sin(std::numbers::pi * sigma);
   s.stance = false;
   s.swing_phase = sigma;
   s.swing_phase_rate = 1.0 / ((1.0 - spec_.duty_factor) * period_);

@@ -8,13 +8,23 @@
 #include <type_traits>
 
 namespace legato::aicp {
-namespace {
+namespace detail {
 
+/// A reading point and its nearest reference point. Not in the anonymous namespace: the
+/// template below captures a vector of them in a lambda, and a type of external linkage may
+/// not hold one of internal linkage (GCC's -Wsubobject-linkage, when this file is compiled
+/// in one unit with others).
 struct Match {
   int reading = 0;
   int reference = 0;
   double distance2 = 0.0;  // point to point, for the trimmed filter
 };
+
+}  // namespace detail
+
+namespace {
+
+using detail::Match;
 
 /// The Jacobian row [p x n, n] of a point-to-plane residual (component-wise: GCC 12 warns of
 /// array bounds on Eigen's vectorised cross product in a comma initialiser).

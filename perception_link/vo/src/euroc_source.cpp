@@ -48,14 +48,14 @@ bool read_sensor_yaml(const std::string& path, EurocCamera& c, std::string& erro
   }
 }
 
-struct Entry {
+struct ImageEntry {
   std::int64_t t_ns;
   std::string file;
 };
 
 class EurocSource final : public FrameSource {
  public:
-  EurocSource(std::string dir, std::vector<Entry> entries, const StereoCalibration& c,
+  EurocSource(std::string dir, std::vector<ImageEntry> entries, const StereoCalibration& c,
               const cv::Matx44d& T_B0)
       : dir_(std::move(dir)), entries_(std::move(entries)), stereo_(c, SgbmSettings{}) {
     info_.layout = "euroc";
@@ -73,7 +73,7 @@ class EurocSource final : public FrameSource {
   }
   ReadResult next(SourceFrame& out, std::string& error) override {
     if (index_ >= entries_.size()) return ReadResult::kEnd;
-    const Entry& e = entries_[index_++];
+    const ImageEntry& e = entries_[index_++];
     out.capture_ns = e.t_ns;
     out.name = dir_ + "/mav0/cam0/data/" + e.file;
     return read_stereo_frame(out.name, dir_ + "/mav0/cam1/data/" + e.file, stereo_, out, error);
@@ -81,7 +81,7 @@ class EurocSource final : public FrameSource {
 
  private:
   std::string dir_;
-  std::vector<Entry> entries_;
+  std::vector<ImageEntry> entries_;
   StereoDepth stereo_;
   std::size_t index_ = 0;
 };
@@ -94,14 +94,14 @@ std::unique_ptr<FrameSource> open_euroc_source(const std::string& dir, std::stri
       !read_sensor_yaml(dir + "/mav0/cam1/sensor.yaml", c1, error))
     return nullptr;
   std::ifstream f(dir + "/mav0/cam0/data.csv");
-  std::vector<Entry> entries;
+  std::vector<ImageEntry> entries;
   std::string line;
   while (std::getline(f, line)) {
     if (line.empty() || line[0] == '#') continue;
     const auto comma = line.find(',');
     if (comma == std::string::npos) continue;
     try {
-      Entry e{std::stoll(line.substr(0, comma)), line.substr(comma + 1)};
+      ImageEntry e{std::stoll(line.substr(0, comma)), line.substr(comma + 1)};
       while (!e.file.empty() && (e.file.back() == '\r' || e.file.back() == ' ')) e.file.pop_back();
       if (!entries.empty() && e.t_ns <= entries.back().t_ns) continue;  // out of order: dropped
       entries.push_back(e);

@@ -17,20 +17,20 @@
 namespace legato::vo {
 namespace {
 
-struct Entry {
+struct FrameEntry {
   std::int64_t t_ns;
   std::string grey, depth;
 };
 
 /// A row of camera/frames.csv: index, capture_ns, arrival_ns, ambient, blur_px, grey, depth.
 /// False for the header and malformed rows.
-bool parse_row(const std::string& line, Entry& e) {
+bool parse_row(const std::string& line, FrameEntry& e) {
   std::vector<std::string> col;
   std::stringstream s(line);
   for (std::string x; std::getline(s, x, ',');) col.push_back(x);
   if (col.size() < 7) return false;
   try {
-    e = Entry{std::stoll(col[1]), col[5], col[6]};
+    e = FrameEntry{std::stoll(col[1]), col[5], col[6]};
   } catch (const std::exception&) {
     return false;
   }
@@ -38,7 +38,7 @@ bool parse_row(const std::string& line, Entry& e) {
 }
 
 /// Reads frame `e` of the sequence in `dir`.
-ReadResult read_entry(const std::string& dir, const Entry& e, SourceFrame& out,
+ReadResult read_entry(const std::string& dir, const FrameEntry& e, SourceFrame& out,
                       std::string& error) {
   out.capture_ns = e.t_ns;
   out.name = dir + "/camera/" + e.grey;
@@ -50,7 +50,7 @@ ReadResult read_entry(const std::string& dir, const Entry& e, SourceFrame& out,
 
 class LegatoSource final : public FrameSource {
  public:
-  LegatoSource(std::string dir, std::vector<Entry> e, const SourceInfo& info)
+  LegatoSource(std::string dir, std::vector<FrameEntry> e, const SourceInfo& info)
       : dir_(std::move(dir)), entries_(std::move(e)) {
     info_ = info;
     info_.frames = entries_.size();
@@ -62,7 +62,7 @@ class LegatoSource final : public FrameSource {
 
  private:
   std::string dir_;
-  std::vector<Entry> entries_;
+  std::vector<FrameEntry> entries_;
   std::size_t index_ = 0;
 };
 
@@ -83,13 +83,13 @@ class LiveLegatoSource final : public FrameSource {
     std::string line;
     while (!end_seen_) {
       if (stop_ != nullptr && stop_->load()) return ReadResult::kEnd;
-      std::optional<Entry> newest;
+      std::optional<FrameEntry> newest;
       while (read_line(line)) {
         if (line == "end") {
           end_seen_ = true;
           break;
         }
-        Entry e;
+        FrameEntry e;
         if (!parse_row(line, e)) continue;  // the header
         if (newest) ++dropped_;
         newest = e;
@@ -178,10 +178,10 @@ std::unique_ptr<FrameSource> open_legato_source(const std::string& dir, std::str
   }
   if (live) return std::make_unique<LiveLegatoSource>(dir, info);
   std::ifstream f(dir + "/camera/frames.csv");
-  std::vector<Entry> entries;
+  std::vector<FrameEntry> entries;
   std::string line;
   while (std::getline(f, line)) {
-    Entry e;
+    FrameEntry e;
     if (!parse_row(line, e)) continue;  // the header, or a malformed row
     if (!entries.empty() && e.t_ns <= entries.back().t_ns) continue;
     entries.push_back(e);
