@@ -40,6 +40,10 @@ add_subdirectory(hil_tests/can)
 add_subdirectory(hil_tests/net)
 if(LEGATO_BUILD_TESTS)
   add_subdirectory(hil_tests/rig)
+  # scripts/lint_units.py (the translation units of make lint) on a compile database of its own.
+  add_test(NAME lint_units_test COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/tests/test_lint_units.sh)
+  set_tests_properties(lint_units_test PROPERTIES LABELS tools
+                       ENVIRONMENT "PYTHON=/usr/bin/python3")
 endif()
 if(LEGATO_BUILD_BENCH)
   find_package(benchmark REQUIRED)
