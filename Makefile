@@ -13,7 +13,7 @@ LOG_CAMERA ?= --camera-size 256x256 --camera-rate 5
 # Debian's interpreter, where setup.sh installs matplotlib (a pyenv python3 on PATH may lack it).
 PYTHON ?= /usr/bin/python3
 
-.PHONY: all setup build demo test test-release test-asan test-aarch64 test-fuzz test-hil test-hil-lint lint format bench clean
+.PHONY: all setup build demo test test-release test-asan test-aarch64 test-fuzz test-hil lint format bench clean
 
 all: build
 
@@ -43,8 +43,23 @@ demo: setup build-release
 	if [ -n "$(DEMO_LOGS)" ]; then $(PYTHON) hil_tests/eval/fig10_table.py $(OUT); fi
 	@echo "make demo: report in $(OUT)/report.md; Experiment 2 in $(OUT)/fig10.md"
 
-test: setup test-release test-asan test-aarch64 test-fuzz test-hil-lint
-	@echo "make test: release, asan, aarch64, fuzz, hil + net (generic + PREEMPT_RT kernels) and lint all passed"
+# The HIL VM (qemu runs one vCPU; scripts/test_hil.sh) starts as soon as the release build is
+# done and runs beside all the rest: the release tests, lint, the asan and aarch64 builds and
+# tests, the fuzzer. Under TCG the guest's clock counts instructions (run_in_vm.sh --icount), so
+# the load on the host slows the VM down without making it late. Its output is shown at the end;
+# when a step beside it fails, the VM is stopped.
+test: setup build-release
+	@hil_log=build/release/hil.log; \
+	setsid bash scripts/test_hil.sh >$$hil_log 2>&1 & hil_pid=$$!; \
+	trap 'kill -TERM -'$$hil_pid' 2>/dev/null' INT TERM; \
+	rest=0; $(MAKE) --no-print-directory test-release lint test-asan test-aarch64 test-fuzz \
+	  || rest=$$?; \
+	if [ $$rest != 0 ]; then kill -TERM -$$hil_pid 2>/dev/null || true; fi; \
+	hil=0; wait $$hil_pid || hil=$$?; \
+	echo "--- HIL, generic and PREEMPT_RT kernels (ran beside the other steps) ---"; cat $$hil_log; \
+	[ $$rest = 0 ] || { echo "make test: a step failed (above); the HIL VM was stopped" >&2; exit 1; }; \
+	[ $$hil = 0 ] || { echo "make test: the HIL tests failed" >&2; exit 1; }
+	@echo "make test: release, lint, asan, aarch64, fuzz, hil + net (generic + PREEMPT_RT kernels) all passed"
 
 test-release: build-release
 	ctest --preset release
@@ -64,19 +79,6 @@ test-fuzz: setup
 export HIL_KERNELS HIL_RT_EXCLUDE
 test-hil: build-release
 	bash scripts/test_hil.sh
-
-# make test's last step: the HIL VM (qemu runs one vCPU) and clang-tidy (two at a time) at once.
-# Under TCG the guest's clock counts instructions (run_in_vm.sh --icount), so the
-# load lint puts on the host slows the VM down without making it late. lint's output is shown
-# when both are done.
-test-hil-lint: build-release
-	@mkdir -p build/release; \
-	bash scripts/lint.sh >build/release/lint.log 2>&1 & lint_pid=$$!; \
-	hil=0; bash scripts/test_hil.sh || hil=$$?; \
-	lint=0; wait $$lint_pid || lint=$$?; \
-	echo "--- lint (ran beside the HIL VM) ---"; cat build/release/lint.log; \
-	[ $$hil = 0 ] || { echo "make test-hil-lint: the HIL tests failed" >&2; exit 1; }; \
-	[ $$lint = 0 ] || { echo "make test-hil-lint: lint failed" >&2; exit 1; }
 
 # Formatting and static analysis of the project's own sources.
 lint: build-release

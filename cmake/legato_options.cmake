@@ -48,6 +48,7 @@ function(legato_use_test_pch target)
   endif()
   if(NOT TARGET legato_test_pch)
     add_library(legato_test_pch OBJECT ${PROJECT_SOURCE_DIR}/cmake/test_pch.cpp)
+    set_target_properties(legato_test_pch PROPERTIES UNITY_BUILD OFF)
     legato_test_compile_settings(legato_test_pch)
     target_precompile_headers(legato_test_pch PRIVATE
       <gtest/gtest.h> <Eigen/Dense> <Eigen/Geometry>
@@ -61,6 +62,9 @@ endfunction()
 function(legato_add_test)
   cmake_parse_arguments(T "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
+  # Compiled file by file even where the preset sets CMAKE_UNITY_BUILD (asan, aarch64): the test
+  # files of one executable each keep their own helpers in their anonymous namespaces.
+  set_target_properties(${T_NAME} PROPERTIES UNITY_BUILD OFF)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest_main)
   legato_test_compile_settings(${T_NAME})
   legato_use_test_pch(${T_NAME})
