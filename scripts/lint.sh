@@ -23,7 +23,7 @@ lint_unit() {
   local unit=$1 out rc=0
   out=$(clang-tidy -p "$units_dir" --quiet "$unit" 2>&1) || rc=$?
   if grep -q '\[clang-diagnostic-' <<<"$out"; then
-    echo "lint: $(basename "$unit" .cpp) does not compile as one unit; its sources one by one:"
+    echo "lint: $(basename "$unit" .cpp) has a compiler diagnostic as one unit; its sources one by one:"
     grep '\[clang-diagnostic-' <<<"$out" | head -3
     rc=0
     xargs -n 1 clang-tidy -p build/release --quiet <"${unit%.cpp}.sources" 2>&1 || rc=$?
