@@ -31,8 +31,8 @@ def arguments(entry):
     return shlex.split(entry["command"])
 
 
-def without_output_and_input(args, source):
-    """The compiler, its flags, less `-o OUT`, `-c` and the source itself."""
+def without_output_and_input(args, directory, source):
+    """The compiler, its flags, less `-o OUT`, `-c` and the source (absolute) itself."""
     kept = []
     skip_next = False
     for a in args:
@@ -42,7 +42,7 @@ def without_output_and_input(args, source):
         if a == "-o":
             skip_next = True
             continue
-        if a == "-c" or a == source or os.path.abspath(a) == source:
+        if a == "-c" or os.path.abspath(os.path.join(directory, a)) == source:
             continue
         kept.append(a)
     return kept
@@ -72,7 +72,8 @@ def main(argv):
         if source not in wanted:
             continue
         args = arguments(entry)
-        key = (entry["directory"], tuple(without_output_and_input(args, source)))
+        key = (entry["directory"],
+               tuple(without_output_and_input(args, entry["directory"], source)))
         members = groups.setdefault(key, (target_name(args), []))[1]
         if source not in members:  # two targets, one command: once is enough
             members.append(source)
