@@ -98,6 +98,17 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
     m.fail_at("trim_max", "needs 0 < trim_min <= trim_max <= 1");
   p.alpha_m = m.number_or("alpha_m", p.alpha_m, Bound::kPositive);
   p.min_constraint = m.number_or("min_constraint", p.min_constraint, Bound::kUnitInterval);
+  p.partial_alignment = boolean_or(m, "partial_alignment", p.partial_alignment);
+  p.weak_direction_sigma_m =
+      m.number_or("weak_direction_sigma_m", p.weak_direction_sigma_m, Bound::kPositive);
+  p.partial_max_correction_m =
+      m.number_or("partial_max_correction_m", p.partial_max_correction_m, Bound::kPositive);
+  p.partial_max_correction_rad =
+      m.number_or("partial_max_correction_rad", p.partial_max_correction_rad, Bound::kPositive);
+  p.partial_max_disagreement_m =
+      m.number_or("partial_max_disagreement_m", p.partial_max_disagreement_m, Bound::kPositive);
+  p.partial_max_disagreement_rad =
+      m.number_or("partial_max_disagreement_rad", p.partial_max_disagreement_rad, Bound::kPositive);
   p.overlap_cell_m = m.number_or("overlap_cell_m", p.overlap_cell_m, Bound::kPositive);
   p.reference_update_overlap =
       m.number_or("reference_update_overlap", p.reference_update_overlap, Bound::kUnitInterval);
@@ -160,6 +171,12 @@ PerceptionConfig read_perception_document(const YAML::Node& root, const std::str
                                       "trim_max",
                                       "alpha_m",
                                       "min_constraint",
+                                      "partial_alignment",
+                                      "weak_direction_sigma_m",
+                                      "partial_max_correction_m",
+                                      "partial_max_correction_rad",
+                                      "partial_max_disagreement_m",
+                                      "partial_max_disagreement_rad",
                                       "overlap_cell_m",
                                       "reference_update_overlap",
                                       "reference_update_on_refusal",

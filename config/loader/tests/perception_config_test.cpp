@@ -59,8 +59,13 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
   const PerceptionConfig c = load_perception_config_from_string(
       "aicp:\n  voxel_leaf_m: 0.12\n  alpha_m: 0.015\n  trim_min: 0.3\n"
       "  reference_update_on_refusal: false\n  max_iterations: 30\n"
-      "  place_with_odometry: false\n  min_normal_cos: -1\n",
+      "  place_with_odometry: false\n  min_normal_cos: -1\n  partial_alignment: false\n"
+      "  weak_direction_sigma_m: 2.5\n  partial_max_disagreement_m: 0.03\n",
       "p.yaml");
+  EXPECT_TRUE(d.aicp.partial_alignment);
+  EXPECT_FALSE(c.aicp.partial_alignment);
+  EXPECT_DOUBLE_EQ(c.aicp.weak_direction_sigma_m, 2.5);
+  EXPECT_DOUBLE_EQ(c.aicp.partial_max_disagreement_m, 0.03);
   EXPECT_DOUBLE_EQ(c.aicp.voxel_leaf_m, 0.12);
   EXPECT_DOUBLE_EQ(c.aicp.alpha_m, 0.015);
   EXPECT_DOUBLE_EQ(c.aicp.trim_min, 0.3);

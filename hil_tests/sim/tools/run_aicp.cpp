@@ -77,6 +77,7 @@ std::optional<Correction> RunAicp::add_line(const aicp::LineScan& line) {
       break;
   }
   ++stats_.aligned;
+  if (res.weak_directions > 0) ++stats_.partial;
   stats_.min_overlap_aligned = std::min(stats_.min_overlap_aligned, res.overlap);
   sum_correction_ += (res.p_w_b - reading.p_w_b).norm();
   Correction c;

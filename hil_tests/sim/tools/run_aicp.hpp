@@ -21,6 +21,7 @@ struct AicpRunStatistics {
   long lines = 0;
   long sweeps = 0;          // half-revolutions accumulated
   long aligned = 0;         // passed eq. 7-9 and the alignability test: sent
+  long partial = 0;         // of which aligned in part (AicpParams::partial_alignment)
   long references = 0;      // became the reference (the first, or after a reset)
   long residual_high = 0;   // eq. 7-9 failed
   long degenerate = 0;      // not alignable

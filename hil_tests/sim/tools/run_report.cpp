@@ -168,16 +168,17 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
     const AicpRunStatistics& a = r.aicp;
     if (a.sweeps == 0) continue;
     std::fprintf(out,
-                 "AICP %s %s: %ld sweeps, %ld aligned (overlap %.2f mean, %.2f lowest aligned; "
+                 "AICP %s %s: %ld sweeps, %ld aligned (%ld in part; overlap %.2f mean, %.2f lowest "
+                 "aligned; "
                  "%.1f iterations, %.0f ms per alignment), %ld became the reference, %ld updates "
                  "to the last aligned sweep, refused: %ld by eq. 7-9, %ld degenerate, %ld without "
                  "matches, %ld too small; %ld attached, %ld refused by the estimator, %ld still "
                  "in flight; the ICP moved the estimator's pose by %.2f cm on average; the "
                  "estimator applied %llu corrections and gated %llu (VO and AICP together)\n",
-                 r.imu.c_str(), pretty_config(r.config), a.sweeps, a.aligned, a.mean_overlap,
-                 a.min_overlap_aligned, a.mean_iterations, a.ms_per_alignment, a.references,
-                 a.forced_updates, a.residual_high, a.degenerate, a.no_matches, a.too_few_points,
-                 a.attached, a.refused, a.pending, 100.0 * a.mean_correction_m,
+                 r.imu.c_str(), pretty_config(r.config), a.sweeps, a.aligned, a.partial,
+                 a.mean_overlap, a.min_overlap_aligned, a.mean_iterations, a.ms_per_alignment,
+                 a.references, a.forced_updates, a.residual_high, a.degenerate, a.no_matches,
+                 a.too_few_points, a.attached, a.refused, a.pending, 100.0 * a.mean_correction_m,
                  static_cast<unsigned long long>(r.counters.corrections_applied),
                  static_cast<unsigned long long>(r.counters.corrections_gated));
   }
@@ -227,7 +228,7 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"pending\":" << r.vo.pending << ",\"mean_inliers\":" << r.vo.mean_inliers
         << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame << "}"
         << ",\"aicp\":{\"sweeps\":" << r.aicp.sweeps << ",\"aligned\":" << r.aicp.aligned
-        << ",\"references\":" << r.aicp.references
+        << ",\"partial\":" << r.aicp.partial << ",\"references\":" << r.aicp.references
         << ",\"forced_updates\":" << r.aicp.forced_updates
         << ",\"residual_high\":" << r.aicp.residual_high << ",\"degenerate\":" << r.aicp.degenerate
         << ",\"no_matches\":" << r.aicp.no_matches
@@ -272,7 +273,7 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
     std::ofstream f(d + "/aicp_sweeps.csv");
     f << "time_s,outcome,points,overlap,keep_ratio,iterations,residual_mean_mm,residual_q50_mm,"
          "residual_q_overlap_mm,constraint_translation,constraint_rotation,reference_id,"
-         "reference_updated,sent,reading_error_m,icp_error_m\n";
+         "reference_updated,sent,reading_error_m,icp_error_m,weak_directions\n";
     const std::int64_t t0 = r.truth.empty() ? 0 : r.truth.front().time_ns;
     for (const AicpSweepRecord& s : r.aicp_sweeps) {
       const aicp::AicpResult& a = s.result;
@@ -281,7 +282,8 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
         << 1e3 * a.residual_mean_m << "," << 1e3 * a.residual_q50_m << ","
         << 1e3 * a.residual_q_overlap_m << "," << a.constraint_translation << ","
         << a.constraint_rotation << "," << a.reference_id << "," << (a.reference_updated ? 1 : 0)
-        << "," << (s.sent() ? 1 : 0) << "," << s.reading_error_m << "," << s.icp_error_m << "\n";
+        << "," << (s.sent() ? 1 : 0) << "," << s.reading_error_m << "," << s.icp_error_m << ","
+        << a.weak_directions << "\n";
     }
     if (!f.flush()) throw std::runtime_error("cannot write " + d + "/aicp_sweeps.csv");
   }

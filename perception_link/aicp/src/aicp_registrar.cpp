@@ -81,6 +81,30 @@ Mat3 skew(const Vec3& v) {
   return m;
 }
 
+/// Covariance of [w, d] about the kept points' centroid c: variance times the inverse
+/// information. With frozen translation directions (a partial alignment), about the base b: the
+/// inverse over the other directions, and weak_direction_sigma_m along the frozen ones.
+Matrix6 alignment_covariance(const Matrix6& information, double variance, const Weak& frozen,
+                             const Vec3& c, const Vec3& b, const AicpParams& params) {
+  if (frozen.count == 0) return variance * information.inverse();
+  using Basis = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 5>;
+  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  // [w, d_c] = A [w, d_b]: a point p moves by w x (p - c) + d_c = w x (p - b) + d_b.
+  Matrix6 A = Matrix6::Identity();
+  A.bottomLeftCorner<3, 3>() = skew(b - c);
+  Basis B = Basis::Zero(6, 6 - frozen.count);
+  B.topLeftCorner<3, 3>().setIdentity();
+  for (int i = frozen.count; i < 3; ++i)
+    B.block<3, 1>(3, 3 + i - frozen.count) = frozen.axes.col(i);
+  const Basis AB = A * B;
+  const Reduced reduced = AB.transpose() * information * AB;
+  Matrix6 cov_b = variance * B * reduced.inverse() * B.transpose();
+  const double s2 = params.weak_direction_sigma_m * params.weak_direction_sigma_m;
+  for (int i = 0; i < frozen.count; ++i)
+    cov_b.bottomRightCorner<3, 3>() += s2 * frozen.axes.col(i) * frozen.axes.col(i).transpose();
+  return A * cov_b * A.transpose();
+}
+
 }  // namespace
 
 bool AicpRegistrar::promote_last_aligned() {
@@ -93,12 +117,10 @@ bool AicpRegistrar::promote_last_aligned() {
   return true;
 }
 
-AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, AicpResult& res,
-                                 IcpResult& icp) const {
-  res.reference_id = reference_->id;
-  res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
-  icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_);
-  res.iterations = icp.iterations;
+AicpOutcome AicpRegistrar::align_once(const PointsWithNormals& points, const Weak& frozen,
+                                      AicpResult& res, IcpResult& icp) const {
+  icp = point_to_plane_icp(points, reference_->target, res.keep_ratio, params_, frozen);
+  res.iterations += icp.iterations;
   res.kept = icp.kept;
   res.matched_fraction = static_cast<double>(icp.matches) / static_cast<double>(points.size());
   if (icp.kept < 6 || icp.matches < params_.min_points / 4) {
@@ -123,10 +145,61 @@ AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, AicpResult& re
         res.residual_q_overlap_m < params_.alpha_m)) {
     return AicpOutcome::kResidualTooHigh;
   }
-  if (res.constraint_translation < params_.min_constraint ||
-      res.constraint_rotation < params_.min_constraint) {
+  if (res.constraint_rotation < params_.min_constraint) return AicpOutcome::kDegenerate;
+  if (frozen.count == 0 && res.constraint_translation < params_.min_constraint)
+    return AicpOutcome::kDegenerate;
+  return AicpOutcome::kAligned;
+}
+
+AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, const Reading& reading,
+                                 AicpResult& res, IcpResult& icp) const {
+  res.reference_id = reference_->id;
+  res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
+  res.iterations = 0;
+  res.weak_directions = 0;
+  const AicpOutcome full = align_once(points, Weak{}, res, icp);
+  const bool weak_translation_only = res.constraint_translation < params_.min_constraint &&
+                                     res.constraint_rotation >= params_.min_constraint;
+  if (!params_.partial_alignment || !weak_translation_only ||
+      (full != AicpOutcome::kDegenerate && full != AicpOutcome::kResidualTooHigh)) {
+    return full;
+  }
+  // Partial alignment: ICP once more from the estimator's pose, with the weak translation
+  // directions of the first solution left alone. It has less evidence than a full alignment, so
+  // it is accepted only as a small correction that the full one agrees with across the weak
+  // directions (AicpParams::partial_max_*).
+  Weak frozen = weak_translation(icp.information.bottomRightCorner<3, 3>(), params_.min_constraint);
+  frozen.pivot = reading.p_w_b;
+  // The base after the full alignment, which slid along the weak directions.
+  const Vec3 base_full = icp.R * reading.p_w_b + icp.t;
+  const Mat3 R_full = icp.R;
+  const AicpOutcome partial = align_once(points, frozen, res, icp);
+  if (partial != AicpOutcome::kAligned) return partial;
+  const Vec3 base = icp.R * reading.p_w_b + icp.t;
+  // Along the weak directions, where the full alignment slid to: weak evidence, which the
+  // covariance there (weak_direction_sigma_m) weighs as such.
+  Vec3 slide = Vec3::Zero();
+  for (int i = 0; i < frozen.count; ++i)
+    slide += (base_full - base).dot(frozen.axes.col(i)) * frozen.axes.col(i);
+  const double moved_m = (base + slide - reading.p_w_b).norm();
+  const double turned_rad = Eigen::AngleAxisd(icp.R).angle();
+  // Where the full alignment went, across the weak directions and in attitude: in a corridor it
+  // slides along the axis only, so the two agree; a wrong guess that a floor makes look aligned
+  // does not.
+  Vec3 apart = base_full - base;
+  for (int i = 0; i < frozen.count; ++i)
+    apart -= apart.dot(frozen.axes.col(i)) * frozen.axes.col(i);
+  const double apart_rad = Eigen::AngleAxisd(R_full * icp.R.transpose()).angle();
+  if (moved_m > params_.partial_max_correction_m ||
+      turned_rad > params_.partial_max_correction_rad ||
+      apart.norm() > params_.partial_max_disagreement_m ||
+      apart_rad > params_.partial_max_disagreement_rad) {
     return AicpOutcome::kDegenerate;
   }
+  icp.t += slide;
+  res.t_correction = icp.t;
+  res.weak_directions = frozen.count;
+  res.weak_axes = frozen.axes;
   return AicpOutcome::kAligned;
 }
 
@@ -179,12 +252,12 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   const PointsWithNormals::Ptr with_normal = with_normals(
       points, params_.normal_neighbours, reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle);
   IcpResult icp;
-  AicpOutcome outcome = align(*with_normal, res, icp);
+  AicpOutcome outcome = align(*with_normal, reading, res, icp);
   if (outcome == AicpOutcome::kResidualTooHigh && params_.reference_update_on_refusal &&
       promote_last_aligned()) {
     res.reference_updated = true;
     res.overlap = omega();
-    outcome = align(*with_normal, res, icp);
+    outcome = align(*with_normal, reading, res, icp);
   }
   if (outcome != AicpOutcome::kAligned) {
     res.outcome = outcome;
@@ -196,7 +269,9 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   double ss = 0.0;
   for (double r : icp.kept_residuals) ss += r * r;
   const double variance = ss / std::max(1.0, static_cast<double>(icp.kept - 6));
-  const Matrix6 cov_x = params_.covariance_inflation * variance * icp.information.inverse();
+  const Matrix6 cov_x =
+      alignment_covariance(icp.information, params_.covariance_inflation * variance, icp.frozen,
+                           icp.centroid, res.p_w_b, params_);
   // [w, d] about the centroid c -> [base position (world), rotation vector (base frame)]:
   // dp = w x (p - c) + d, dtheta = R^T w.
   Matrix6 G = Matrix6::Zero();
@@ -210,7 +285,9 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     res.covariance(i + 3, i + 3) += params_.min_sigma_rotation_rad * params_.min_sigma_rotation_rad;
   }
   res.outcome = AicpOutcome::kAligned;
-  // This cloud, aligned, is the candidate for the next forced reference update.
+  // This cloud, aligned, is the candidate for the next forced reference update; one aligned in
+  // part is not: along its weak directions it carries the estimator's drift.
+  if (res.weak_directions > 0) return res;
   auto candidate = std::make_unique<Candidate>();
   candidate->id = next_id_++;
   candidate->R_w_b = res.R_w_b;

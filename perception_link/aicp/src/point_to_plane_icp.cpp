@@ -1,9 +1,11 @@
 #include "legato/aicp/point_to_plane_icp.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <type_traits>
 
@@ -45,7 +47,39 @@ Mat3 exp_so3(const Vec3& w) {
   return Eigen::AngleAxisd(a, w / a).toRotationMatrix();
 }
 
+/// The Gauss-Newton step [w, d] about c, a left update p' = Exp(w) (p - c) + c + d, that leaves
+/// the weak translation directions alone: the least squares of H, g (about the world origin)
+/// over every rotation and the translations orthogonal to weak's axes.
+Vec6 constrained_step(const Matrix6& H, const Vec6& g, const Vec3& c, const Weak& weak) {
+  using Basis = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 5>;
+  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  // About the world origin the same update is [w, d + c x w] (first order).
+  Matrix6 A = Matrix6::Identity();
+  A.bottomLeftCorner<3, 3>() << 0.0, -c.z(), c.y(), c.z(), 0.0, -c.x(), -c.y(), c.x(), 0.0;
+  const int free = 6 - weak.count;
+  Basis B = Basis::Zero(6, free);
+  B.topLeftCorner<3, 3>().setIdentity();
+  for (int i = weak.count; i < 3; ++i) B.block<3, 1>(3, 3 + i - weak.count) = weak.axes.col(i);
+  const Basis AB = A * B;
+  const Reduced Hr = AB.transpose() * H * AB;
+  const Eigen::LDLT<Reduced> ldlt(Hr);
+  if (ldlt.info() != Eigen::Success)
+    return Vec6::Constant(std::numeric_limits<double>::quiet_NaN());
+  return B * (-ldlt.solve(AB.transpose() * g));
+}
+
 }  // namespace
+
+Weak weak_translation(const Mat3& translation_information, double min_share) {
+  Weak w;
+  const double trace = translation_information.trace();
+  if (!(trace > 0.0)) return w;
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(translation_information);
+  w.axes = es.eigenvectors();
+  // Eigenvalues ascending; at most two weak directions (three would leave no translation).
+  while (w.count < 2 && es.eigenvalues()(w.count) / trace < min_share) ++w.count;
+  return w;
+}
 
 MatchTarget::MatchTarget(PointsWithNormals::Ptr c) : cloud(std::move(c)) {
   tree.setInputCloud(cloud);
@@ -63,8 +97,9 @@ double quantile(const std::vector<double>& sorted, double q) {
 template <typename ReadingPoint>
 IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
                              const MatchTarget& reference, double keep_ratio,
-                             const AicpParams& params) {
+                             const AicpParams& params, const Weak& frozen) {
   IcpResult res;
+  res.frozen = frozen;
   const PointsWithNormals& ref = *reference.cloud;
   if (reading.empty() || ref.empty()) return res;
   const double max_d2 = params.max_correspondence_m * params.max_correspondence_m;
@@ -137,13 +172,26 @@ IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
       g.noalias() += J * r;
     }
     ++res.iterations;
-    const Eigen::LDLT<Matrix6> ldlt(H);
-    if (ldlt.info() != Eigen::Success) break;
-    const Eigen::Matrix<double, 6, 1> x = -ldlt.solve(g);
-    if (!x.allFinite()) break;
-    const Mat3 dR = exp_so3(x.head<3>());
-    R = dR * R;
-    t = dR * t + x.tail<3>();
+    Vec6 x;
+    if (frozen.count == 0) {
+      const Eigen::LDLT<Matrix6> ldlt(H);
+      if (ldlt.info() != Eigen::Success) break;
+      x = -ldlt.solve(g);
+      if (!x.allFinite()) break;
+      const Mat3 dR = exp_so3(x.head<3>());
+      R = dR * R;
+      t = dR * t + x.tail<3>();
+    } else {
+      // No update of the pivot (the base) along the frozen translation directions, so the
+      // reading does not slide along a corridor's axis on noise.
+      const Vec3 c = R * frozen.pivot + t;
+      x = constrained_step(H, g, c, frozen);
+      if (!x.allFinite()) break;
+      // p' = Exp(w) (p - c) + c + d.
+      const Mat3 dR = exp_so3(x.head<3>());
+      R = dR * R;
+      t = dR * (t - c) + c + x.tail<3>();
+    }
     if (x.tail<3>().norm() < params.converged_translation_m &&
         x.head<3>().norm() < params.converged_rotation_rad) {
       res.converged = true;
@@ -179,9 +227,9 @@ IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
 }
 
 template IcpResult point_to_plane_icp<pcl::PointXYZ>(const Points&, const MatchTarget&, double,
-                                                     const AicpParams&);
+                                                     const AicpParams&, const Weak&);
 template IcpResult point_to_plane_icp<pcl::PointNormal>(const PointsWithNormals&,
                                                         const MatchTarget&, double,
-                                                        const AicpParams&);
+                                                        const AicpParams&, const Weak&);
 
 }  // namespace legato::aicp

@@ -44,13 +44,14 @@ inline Points::Ptr room(double noise, std::uint64_t seed, double spacing = 0.06)
   return c;
 }
 
-/// A long corridor along x: floor and two walls only (nothing fixes x).
+/// A corridor along x, 12 m of it: floor and two walls only (nothing fixes x; roll, pitch and
+/// yaw are fixed by the floor and walls).
 inline Points::Ptr corridor(double noise, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   Points::Ptr c(new Points);
-  sample_plane(*c, {-10, -1.2, 0}, {30, 0, 0}, {0, 2.4, 0}, 0.06, noise, rng);
-  sample_plane(*c, {-10, -1.2, 0}, {30, 0, 0}, {0, 0, 2.5}, 0.06, noise, rng);
-  sample_plane(*c, {-10, 1.2, 0}, {30, 0, 0}, {0, 0, 2.5}, 0.06, noise, rng);
+  sample_plane(*c, {-6, -1.2, 0}, {12, 0, 0}, {0, 2.4, 0}, 0.06, noise, rng);
+  sample_plane(*c, {-6, -1.2, 0}, {12, 0, 0}, {0, 0, 2.5}, 0.06, noise, rng);
+  sample_plane(*c, {-6, 1.2, 0}, {12, 0, 0}, {0, 0, 2.5}, 0.06, noise, rng);
   return c;
 }
 

@@ -4,11 +4,13 @@
 //  - The industrial area of Experiment 2 (30 x 5 m here): a reference at one end, readings
 //    0-24 m along it, walking on or turned back. Near, alignment succeeds with error <= 5 cm /
 //    1 deg; far, where the sweeps share too little to fix the position along the arena, it is
-//    refused, never reported wrong; below 11 % overlap the reading becomes the reference.
+//    aligned across the arena only (a partial alignment: along it the base stays where the
+//    estimator put it, and the covariance says so) or refused, never reported wrong; below 11 %
+//    overlap the reading becomes the reference.
 //  - A storage yard with crates at every angle: aligned out to 13 m from the reference; the
 //    normal check (AicpParams::min_normal_cos) keeps the crates' far sides from pulling.
 //  - A featureless corridor: the walls, floor and ceiling leave the axis unconstrained; the
-//    alignment is refused as degenerate, never reported.
+//    reading is aligned across it only, or refused as degenerate with partial alignment off.
 //  - Wrong initial guesses (metres, tens of degrees): refused, or right; never a wrong pose.
 #include <gtest/gtest.h>
 
@@ -94,6 +96,19 @@ Reading placed_with(const Reading& sweep, const Pose& truth, const Pose& estimat
 }
 
 double position_error(const AicpResult& r, const Pose& truth) { return (r.p_w_b - truth.p).norm(); }
+/// The position error across a partial alignment's weak directions (all of it for a full one).
+Vec3 across(const AicpResult& r, const Vec3& v) {
+  Vec3 a = v;
+  for (int i = 0; i < r.weak_directions; ++i) a -= a.dot(r.weak_axes.col(i)) * r.weak_axes.col(i);
+  return a;
+}
+double across_error(const AicpResult& r, const Pose& truth) {
+  return across(r, r.p_w_b - truth.p).norm();
+}
+/// The reported position standard deviation along a unit world direction.
+double sigma_along(const AicpResult& r, const Vec3& u) {
+  return std::sqrt(u.dot(r.covariance.topLeftCorner<3, 3>() * u));
+}
 double rotation_error_deg(const AicpResult& r, const Pose& truth) {
   return Eigen::AngleAxisd(r.R_w_b.transpose() * truth.R).angle() / kDeg;
 }
@@ -134,6 +149,10 @@ void print(const char* what, const AicpResult& r, const Pose& truth) {
   if (r.outcome == AicpOutcome::kAligned)
     std::printf(", error %.1f mm / %.3f deg", 1e3 * position_error(r, truth),
                 rotation_error_deg(r, truth));
+  if (r.outcome == AicpOutcome::kAligned && r.weak_directions > 0)
+    std::printf(" (partial: %.1f mm across, weak along %.2f %.2f %.2f)",
+                1e3 * across_error(r, truth), r.weak_axes(0, 0), r.weak_axes(1, 0),
+                r.weak_axes(2, 0));
   std::printf("\n");
 }
 
@@ -142,7 +161,7 @@ void print(const char* what, const AicpResult& r, const Pose& truth) {
 struct Trial {
   double offset_m, yaw_deg;
   AicpResult result;
-  Pose truth;
+  Pose truth, guess;
 };
 
 /// Readings at each offset along x and yaw, against a fresh registrar holding the reference
@@ -159,7 +178,7 @@ std::vector<Trial> run_trials(const sim::World& w, const std::vector<double>& ya
       const Pose truth = standing(w, offset, 0.3, yaw);
       const Pose guess = with_error(truth, kSmallRotationError, kSmallTranslationError);
       const Reading reading = placed_with(true_sweep(w, truth, seed++), truth, guess);
-      t.push_back({offset, yaw, reg.process(reading), truth});
+      t.push_back({offset, yaw, reg.process(reading), truth, guess});
       char what[64];
       std::snprintf(what, sizeof what, "yaw %3.0f, %4.1f m", yaw, offset);
       print(what, t.back().result, truth);
@@ -240,6 +259,7 @@ TEST(AicpSimArena, AlignsAsTheOverlapFalls) {
     if (t.offset_m > (t.yaw_deg < 90.0 ? 9.0 : 13.0)) continue;
     SCOPED_TRACE(trial_name(t));
     ASSERT_EQ(t.result.outcome, AicpOutcome::kAligned) << outcome_name(t.result.outcome);
+    EXPECT_EQ(t.result.weak_directions, 0);
     EXPECT_LT(position_error(t.result, t.truth), 0.05);
     EXPECT_LT(rotation_error_deg(t.result, t.truth), 1.0);
     lowest_aligned = std::min(lowest_aligned, t.result.overlap);
@@ -248,11 +268,13 @@ TEST(AicpSimArena, AlignsAsTheOverlapFalls) {
 }
 
 /// What the registrar said over a set of trials, each checked: an aligned reading within 5 cm /
-/// 1 deg of the truth at an overlap of 11 % or more, a reset only below 11 %, any other outcome a
-/// refusal by eq. 7-9 or alignability. Never a wrong pose.
+/// 1 deg of the truth at an overlap of 11 % or more; a partial one as well across its weak
+/// directions, and along them within the standard deviation it reports there
+/// (weak_direction_sigma_m); a reset only below 11 %; any other outcome a refusal by eq. 7-9 or
+/// alignability. Never a wrong pose.
 struct Verdicts {
-  int refused = 0, resets = 0;
-  double lowest_aligned = 1.0;  // overlap
+  int refused = 0, resets = 0, partial = 0;
+  double lowest_aligned = 1.0;  // overlap, full alignments
 };
 
 Verdicts judge(const std::vector<Trial>& trials) {
@@ -261,10 +283,19 @@ Verdicts judge(const std::vector<Trial>& trials) {
     SCOPED_TRACE(trial_name(t));
     const AicpResult& r = t.result;
     if (r.outcome == AicpOutcome::kAligned) {
-      EXPECT_LT(position_error(r, t.truth), 0.05);
+      EXPECT_LT(across_error(r, t.truth), 0.05);
       EXPECT_LT(rotation_error_deg(r, t.truth), 1.0);
       EXPECT_GE(r.overlap, 0.11);
-      v.lowest_aligned = std::min(v.lowest_aligned, r.overlap);
+      if (r.weak_directions == 0) {
+        v.lowest_aligned = std::min(v.lowest_aligned, r.overlap);
+        continue;
+      }
+      ++v.partial;
+      for (int i = 0; i < r.weak_directions; ++i) {
+        const Vec3 u = r.weak_axes.col(i);
+        EXPECT_NEAR(sigma_along(r, u), AicpParams{}.weak_direction_sigma_m, 0.01);
+        EXPECT_LT(std::abs(u.dot(r.p_w_b - t.truth.p)), sigma_along(r, u));
+      }
     } else if (r.outcome == AicpOutcome::kReferenceReset) {
       EXPECT_LT(r.overlap, 0.11);
       ++v.resets;
@@ -279,11 +310,12 @@ Verdicts judge(const std::vector<Trial>& trials) {
 }
 
 TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
-  // Farther on, the sweeps share little but walls and floor along the arena and the alignment
-  // slides along it: it must be refused (eq. 7-9 or alignability), never reported. Below 11 %
-  // overlap, with no aligned sweep to take, the reading becomes the reference.
+  // Farther on, the sweeps share little but walls and floor along the arena, which leave the
+  // position along it free: aligned across it only (walking on at 12-14 m, turned back at 14-20
+  // m), or refused, never reported wrong. Below 11 % overlap, with no aligned sweep to take, the
+  // reading becomes the reference.
   const Verdicts v = judge(trials());
-  EXPECT_GE(v.refused, 4);
+  EXPECT_GE(v.partial, 6);
   EXPECT_GE(v.resets, 2);
 }
 
@@ -325,8 +357,11 @@ TEST(AicpSimArena, TheNormalCheckRemovesTheFarSidePull) {
   EXPECT_LT(sum_on, 0.6 * sum_off);
 }
 
-TEST(AicpSimArena, RefusesADegenerateCorridor) {
-  // 80 m long, 2 m wide, 3 m high, plain: nothing fixes the position along x within 15 m.
+TEST(AicpSimArena, AlignsADegenerateCorridorOnlyAcrossIt) {
+  // 80 m long, 2 m wide, 3 m high, plain: nothing fixes the position along x within 15 m. The
+  // reading, 0.3 m off along it, is aligned across it and in attitude; along it the full ICP
+  // barely moves (nothing pulls it) and the pose says so with its covariance. With partial
+  // alignment off it is refused.
   sim::WorldSpec spec;
   spec.name = "corridor";
   spec.x_min = -40.0;
@@ -338,15 +373,34 @@ TEST(AicpSimArena, RefusesADegenerateCorridor) {
                 {Vec3(-40, -1.3, 0), Vec3(40, -1.0, 3.0), sim::Texture::kPlainWall},
                 {Vec3(-40, -1.3, 3.0), Vec3(40, 1.3, 3.3), sim::Texture::kCeiling}};
   const sim::World w(spec);
-  AicpRegistrar reg(geometry_of({}), AicpParams{});
-  const Pose ref_pose = yawed(0.0, 0.0, 0.6, 0.0);
-  ASSERT_EQ(reg.process(true_sweep(w, ref_pose, 31)).outcome, AicpOutcome::kReferenceSet);
+  const Reading reference = true_sweep(w, yawed(0.0, 0.0, 0.6, 0.0), 31);
   const Pose truth = yawed(1.0, 0.1, 0.6, 3.0);
   const Pose guess = with_error(truth, kSmallRotationError, Vec3(0.3, -0.04, 0.03));
-  const AicpResult r = reg.process(placed_with(true_sweep(w, truth, 32), truth, guess));
-  print("corridor", r, truth);
-  EXPECT_EQ(r.outcome, AicpOutcome::kDegenerate);
-  EXPECT_LT(r.constraint_translation, 0.1 * AicpParams{}.min_constraint);
+  const Reading reading = placed_with(true_sweep(w, truth, 32), truth, guess);
+  for (const bool partial : {true, false}) {
+    AicpParams params;
+    params.partial_alignment = partial;
+    AicpRegistrar reg(geometry_of({}), params);
+    ASSERT_EQ(reg.process(reference).outcome, AicpOutcome::kReferenceSet);
+    const AicpResult r = reg.process(reading);
+    print(partial ? "corridor" : "corridor, partial alignment off", r, truth);
+    EXPECT_LT(r.constraint_translation, 0.1 * params.min_constraint);
+    if (!partial) {
+      EXPECT_EQ(r.outcome, AicpOutcome::kDegenerate);
+      continue;
+    }
+    ASSERT_EQ(r.outcome, AicpOutcome::kAligned);
+    ASSERT_EQ(r.weak_directions, 1);
+    const Vec3 u = r.weak_axes.col(0);
+    EXPECT_GT(std::abs(u.x()), 0.999);
+    EXPECT_LT(across_error(r, truth), 0.005);
+    EXPECT_LT(rotation_error_deg(r, truth), 0.1);
+    EXPECT_NEAR(r.p_w_b.x(), guess.p.x(), 0.05);  // barely moved along the corridor
+    EXPECT_NEAR(sigma_along(r, u), params.weak_direction_sigma_m, 0.01);
+    EXPECT_LT(std::abs(r.p_w_b.x() - truth.p.x()), 3.0 * sigma_along(r, u));
+    EXPECT_LT(sigma_along(r, Vec3::UnitY()), 0.05);
+    EXPECT_LT(sigma_along(r, Vec3::UnitZ()), 0.05);
+  }
 }
 
 TEST(AicpSimArena, RefusesWrongInitialGuesses) {

@@ -111,13 +111,38 @@ TEST(AicpRegistrar, AlignsAndReportsTheTruePose) {
   }
 }
 
-TEST(AicpRegistrar, RefusesADegenerateCorridor) {
-  AicpRegistrar reg(LidarGeometry{}, AicpParams{});
-  reg.process(reading_at(*test::corridor(kNoise, 1)));
-  const AicpResult a = reg.process(
-      reading_with_error(*test::corridor(kNoise, 2), Mat3::Identity(), {0.3, 0.05, 0.0}));
-  EXPECT_EQ(a.outcome, AicpOutcome::kDegenerate) << outcome_name(a.outcome);
-  EXPECT_LT(a.constraint_translation, 0.02);  // nothing fixes x
+TEST(AicpRegistrar, AlignsADegenerateCorridorOnlyAcrossItsAxis) {
+  // Floor and two walls: nothing fixes x. The reading, 0.3 m off along x and 5 cm across, is
+  // aligned across the corridor; along x it stays about where the estimator put it, with a
+  // covariance that says so. With partial_alignment off it is refused.
+  for (const bool partial : {true, false}) {
+    AicpParams params;
+    params.partial_alignment = partial;
+    AicpRegistrar reg(LidarGeometry{}, params);
+    reg.process(reading_at(*test::corridor(kNoise, 1)));
+    const Vec3 t_err(0.3, 0.05, 0.02);
+    const Reading r = reading_with_error(*test::corridor(kNoise, 2), Mat3::Identity(), t_err);
+    const AicpResult a = reg.process(r);
+    EXPECT_LT(a.constraint_translation, 0.02)
+        << partial << " " << a.constraint_rotation << " " << a.residual_mean_m << " "
+        << a.residual_q_overlap_m;  // nothing fixes x
+    if (!partial) {
+      EXPECT_EQ(a.outcome, AicpOutcome::kDegenerate) << outcome_name(a.outcome);
+      continue;
+    }
+    ASSERT_EQ(a.outcome, AicpOutcome::kAligned) << outcome_name(a.outcome);
+    ASSERT_EQ(a.weak_directions, 1);
+    EXPECT_GT(std::abs(a.weak_axes.col(0).x()), 0.999);
+    // Across: the true pose (identity); along x: near the estimator's, within its sigma there.
+    EXPECT_LT(std::hypot(a.p_w_b.y(), a.p_w_b.z()), 0.005);
+    EXPECT_NEAR(a.p_w_b.x(), r.p_w_b.x(), 0.05);
+    EXPECT_LT(angle_deg(a.R_w_b), 0.1);
+    EXPECT_NEAR(std::sqrt(a.covariance(0, 0)), params.weak_direction_sigma_m, 0.01);
+    EXPECT_LT(std::abs(a.p_w_b.x()), 3.0 * params.weak_direction_sigma_m);
+    EXPECT_LT(std::sqrt(a.covariance(1, 1)), 0.05);
+    EXPECT_LT(std::sqrt(a.covariance(2, 2)), 0.05);
+    EXPECT_EQ(Eigen::LLT<Matrix6>(a.covariance).info(), Eigen::Success);
+  }
 }
 
 TEST(AicpRegistrar, RefusesAWrongInitialGuess) {

@@ -16,7 +16,9 @@ wire::AicpPose to_aicp_pose(const aicp::AicpResult& r, std::uint32_t correction_
   w.residual_q50_m = static_cast<float>(r.residual_q50_m);
   w.residual_q_overlap_m = static_cast<float>(r.residual_q_overlap_m);
   w.iterations = static_cast<std::uint16_t>(std::clamp(r.iterations, 0, 65535));
-  w.status = r.reference_updated ? static_cast<std::uint8_t>(wire::kAicpReferenceUpdated) : 0U;
+  w.status = 0;
+  if (r.reference_updated) w.status |= wire::kAicpReferenceUpdated;
+  if (r.weak_directions > 0) w.status |= wire::kAicpPartial;
   for (int i = 0; i < 3; ++i) w.position[static_cast<std::size_t>(i)] = r.p_w_b[i];
   const Eigen::Quaterniond q = Eigen::Quaterniond(r.R_w_b).normalized();
   w.rotation = {q.w(), q.x(), q.y(), q.z()};

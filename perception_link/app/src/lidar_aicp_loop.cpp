@@ -41,7 +41,7 @@ LidarAicpLoop::LidarAicpLoop(aicp::LidarDatasetReader& reader, const aicp::AicpP
     std::fprintf(csv_,
                  "capture_ns,outcome,overlap,residual_mean_m,residual_q50_m,residual_q_overlap_m,"
                  "iterations,points,kept,reference_id,reference_updated,correction_m,"
-                 "correction_deg,x,y,z,qw,qx,qy,qz,ms,correction_id\n");
+                 "correction_deg,x,y,z,qw,qx,qy,qz,ms,correction_id,weak_directions\n");
   }
 }
 
@@ -143,6 +143,7 @@ void LidarAicpLoop::process_sweep() {
   double correction_m = 0.0, correction_deg = 0.0;
   std::uint32_t id = 0;
   if (aligned) {
+    if (res.weak_directions > 0) ++counters_.partial;
     correction_m = (res.p_w_b - reading.p_w_b).norm();
     correction_deg =
         Eigen::AngleAxisd(reading.R_w_b.transpose() * res.R_w_b).angle() * 180.0 / std::numbers::pi;
@@ -173,12 +174,12 @@ void LidarAicpLoop::process_sweep() {
     const Eigen::Quaterniond q = Eigen::Quaterniond(R).normalized();
     std::fprintf(csv_,
                  "%lld,%s,%.4f,%.5f,%.5f,%.5f,%d,%d,%d,%u,%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.9f,%.9f,"
-                 "%.9f,%.9f,%.2f,%u\n",
+                 "%.9f,%.9f,%.2f,%u,%d\n",
                  static_cast<long long>(res.capture_ns), aicp::outcome_name(res.outcome),
                  res.overlap, res.residual_mean_m, res.residual_q50_m, res.residual_q_overlap_m,
                  res.iterations, res.points, res.kept, res.reference_id,
                  res.reference_updated ? 1 : 0, correction_m, correction_deg, p.x(), p.y(), p.z(),
-                 q.w(), q.x(), q.y(), q.z(), ms, id);
+                 q.w(), q.x(), q.y(), q.z(), ms, id, res.weak_directions);
     std::fflush(csv_);
   }
 }
@@ -196,12 +197,13 @@ void LidarAicpLoop::print_summary(std::FILE* out) const {
   std::fprintf(out,
                "aicp: sweeps %llu, aligned %llu, reference set %llu, reference reset %llu, "
                "refused: residual too high %llu, degenerate %llu, no matches %llu, too few points "
-               "%llu, invalid %llu; forced reference updates %llu\n",
+               "%llu, invalid %llu; forced reference updates %llu; partial alignments %llu\n",
                ull(counters_.sweeps), n(aicp::AicpOutcome::kAligned),
                n(aicp::AicpOutcome::kReferenceSet), n(aicp::AicpOutcome::kReferenceReset),
                n(aicp::AicpOutcome::kResidualTooHigh), n(aicp::AicpOutcome::kDegenerate),
                n(aicp::AicpOutcome::kNoMatches), n(aicp::AicpOutcome::kTooFewPoints),
-               n(aicp::AicpOutcome::kInvalidInput), ull(counters_.forced_updates));
+               n(aicp::AicpOutcome::kInvalidInput), ull(counters_.forced_updates),
+               ull(counters_.partial));
   if (!ms_.empty()) {
     std::vector<double> s = ms_;
     std::sort(s.begin(), s.end());

@@ -49,7 +49,7 @@ AicpPose sample_aicp() {
   m.residual_q50_m = 0.004F;
   m.residual_q_overlap_m = 0.005F;
   m.iterations = 17;
-  m.status = kAicpReferenceUpdated;
+  m.status = kAicpReferenceUpdated | kAicpPartial;
   m.position = {12.5, -3.25, 0.61};
   m.rotation = {0.0, 0.0, 0.0, 1.0};
   m.covariance = diagonal_covariance(4e-4, 3e-5);
@@ -307,7 +307,7 @@ TEST(WireCodec, AicpFieldsAreValidated) {
   m.capture_ns = -5;
   EXPECT_EQ(decode_all(with(m), out), DecodeError::kBadTimes);
   m = sample_aicp();
-  m.status = 0x02;
+  m.status = 0x04;
   EXPECT_EQ(decode_all(with(m), out), DecodeError::kBadStatus);
 }
 

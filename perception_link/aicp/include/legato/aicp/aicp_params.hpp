@@ -36,6 +36,22 @@ struct AicpParams {
   // of the constraint (translation; rotation scaled by the cloud's radius). A corridor has ~0
   // along its axis.
   double min_constraint = 0.03;
+  // Partial alignment: a reading whose translation is fixed in one or two directions only (a
+  // corridor, a long hall) is aligned in the others by an ICP that does not move it along the
+  // weak ones. Along them the AICP pose takes where the full ICP slid to, weak evidence, with
+  // this standard deviation. False: such a reading is refused (kDegenerate). A weak rotation is
+  // always refused.
+  bool partial_alignment = true;
+  double weak_direction_sigma_m = 0.25;
+  // A partial alignment has less evidence than a full one. It is accepted only if it moves the
+  // estimator's base position and attitude by no more than the first two, and if the full
+  // alignment (which slid along the weak directions) put the base within the last two of it
+  // across them and in attitude: in a corridor the two agree to millimetres; a wrong guess that
+  // the floor alone makes pass eq. 7-9 does not (test_icp.cpp: 10 cm, 1.8 deg). Else kDegenerate.
+  double partial_max_correction_m = 0.5;
+  double partial_max_correction_rad = 0.05;  // 2.9 deg
+  double partial_max_disagreement_m = 0.02;
+  double partial_max_disagreement_rad = 0.0044;  // 0.25 deg
   // Overlap (Omega): reading points inside the reference's field of view and range that fall in
   // a cell of this size occupied by the reference.
   double overlap_cell_m = 0.4;

@@ -41,6 +41,11 @@ struct AicpResult {
   double matched_fraction = 0.0;  // reading points with a reference point within max_correspondence
   double constraint_translation = 0.0;  // the weakest direction's share (alignability)
   double constraint_rotation = 0.0;
+  /// kAligned: the translation directions (world, the first weak_directions columns of
+  /// weak_axes) that the scene barely fixed, a partial alignment (AicpParams::
+  /// partial_alignment): the covariance there is weak_direction_sigma_m. 0 for a full one.
+  int weak_directions = 0;
+  Mat3 weak_axes = Mat3::Identity();
   bool reference_updated = false;  // the reference was replaced before this alignment
   std::uint32_t reference_id = 0;
   /// kAligned: the base pose at capture_ns in the world, its covariance ([position, rotation
@@ -69,9 +74,14 @@ class AicpRegistrar {
                                             const Points& points) const;
   /// The latest aligned cloud as the reference; false (reference kept) if there is none.
   bool promote_last_aligned();
-  /// ICP of the reading against the reference and the tests of eq. 7-9 and alignability; fills
-  /// res's figures and returns its outcome (kAligned or why not).
-  AicpOutcome align(const PointsWithNormals& points, AicpResult& res, IcpResult& icp) const;
+  /// ICP of the reading against the reference and the tests of eq. 7-9 and alignability, and a
+  /// partial alignment when only translation is weak (AicpParams::partial_alignment); fills res's
+  /// figures and returns its outcome (kAligned or why not).
+  AicpOutcome align(const PointsWithNormals& points, const Reading& reading, AicpResult& res,
+                    IcpResult& icp) const;
+  /// One ICP with the frozen translation directions left alone, and its tests.
+  AicpOutcome align_once(const PointsWithNormals& points, const Weak& frozen, AicpResult& res,
+                         IcpResult& icp) const;
 
   LidarGeometry geometry_;
   AicpParams params_;

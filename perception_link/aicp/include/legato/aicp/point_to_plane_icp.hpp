@@ -2,7 +2,9 @@
 // Point-to-plane ICP with a trimmed outlier filter (paper §V-C): each iteration matches every
 // reading point to its nearest reference point, keeps the closest `keep_ratio` of the matches
 // (AICP tunes it by the overlap: clamp(Omega, 0.25, 0.70)), and solves the linearised
-// point-to-plane least squares for a rigid update of the reading in the world frame.
+// point-to-plane least squares for a rigid update of the reading in the world frame. Translation
+// directions given as frozen are never updated (a partial alignment, AicpParams::
+// partial_alignment): the base keeps its initial position along them.
 #include <pcl/kdtree/kdtree_flann.h>
 
 #include <vector>
@@ -13,6 +15,20 @@
 namespace legato::aicp {
 
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+/// Translation directions that the matched normals barely fix (a corridor's axis). axes is an
+/// orthonormal basis whose first `count` columns (at most two) are the weak directions.
+/// weak_translation: the eigenvectors of the translation information sum(n n^T), ascending, the
+/// weak ones carrying less than the share min_share of its trace.
+struct Weak {
+  int count = 0;
+  Mat3 axes = Mat3::Identity();
+  /// For ICP: the point (in the reading as given) whose motion along the weak axes is frozen,
+  /// the base's position.
+  Vec3 pivot = Vec3::Zero();
+};
+Weak weak_translation(const Mat3& translation_information, double min_share);
 
 /// A reference cloud ready for matching.
 struct MatchTarget {
@@ -35,15 +51,17 @@ struct IcpResult {
   /// inverse times the residual variance is the ICP's covariance.
   Matrix6 information = Matrix6::Zero();
   Vec3 centroid = Vec3::Zero();
+  Weak frozen;  // the translation directions left alone (the argument)
 };
 
 /// Instantiated for pcl::PointXYZ and pcl::PointNormal. A reading with normals (turned toward
 /// its sensor, as the reference's) is matched only where the two normals agree
-/// (AicpParams::min_normal_cos); a reading of points alone is matched by distance only.
+/// (AicpParams::min_normal_cos); a reading of points alone is matched by distance only. The
+/// reading is never moved along the first frozen.count axes of frozen at frozen.pivot.
 template <typename ReadingPoint>
 IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
                              const MatchTarget& reference, double keep_ratio,
-                             const AicpParams& params);
+                             const AicpParams& params, const Weak& frozen = {});
 
 /// The q-quantile (q in [0, 1]) of sorted values; 0 for none.
 double quantile(const std::vector<double>& sorted, double q);

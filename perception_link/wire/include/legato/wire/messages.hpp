@@ -71,7 +71,10 @@ struct AicpPose {
 };
 enum AicpStatus : std::uint8_t {
   kAicpReferenceUpdated = 1U << 0,  // the reference was replaced for this alignment (forced update)
-  kAicpStatusKnownBits = 0x01U,
+  // Aligned in part: one or two translation directions that the matched surfaces barely fixed;
+  // the covariance is large along them.
+  kAicpPartial = 1U << 1,
+  kAicpStatusKnownBits = 0x03U,
 };
 
 /// Clock-offset probe (NTP's four timestamps): t1 request sent (requester's clock), t2 request
