@@ -87,16 +87,12 @@ Mat3 skew(const Vec3& v) {
 Matrix6 alignment_covariance(const Matrix6& information, double variance, const Weak& frozen,
                              const Vec3& c, const Vec3& b, const AicpParams& params) {
   if (frozen.count == 0) return variance * information.inverse();
-  using Basis = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 5>;
-  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   // [w, d_c] = A [w, d_b]: a point p moves by w x (p - c) + d_c = w x (p - b) + d_b.
   Matrix6 A = Matrix6::Identity();
   A.bottomLeftCorner<3, 3>() = skew(b - c);
-  Basis B = Basis::Zero(6, 6 - frozen.count);
-  B.topLeftCorner<3, 3>().setIdentity();
-  for (int i = frozen.count; i < 3; ++i)
-    B.block<3, 1>(3, 3 + i - frozen.count) = frozen.axes.col(i);
-  const Basis AB = A * B;
+  const FreeBasis B = free_basis(frozen);
+  const FreeBasis AB = A * B;
   const Reduced reduced = AB.transpose() * information * AB;
   Matrix6 cov_b = variance * B * reduced.inverse() * B.transpose();
   const double s2 = params.weak_direction_sigma_m * params.weak_direction_sigma_m;

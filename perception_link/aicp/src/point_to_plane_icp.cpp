@@ -51,16 +51,12 @@ Mat3 exp_so3(const Vec3& w) {
 /// the weak translation directions alone: the least squares of H, g (about the world origin)
 /// over every rotation and the translations orthogonal to weak's axes.
 Vec6 constrained_step(const Matrix6& H, const Vec6& g, const Vec3& c, const Weak& weak) {
-  using Basis = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 5>;
-  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+  using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   // About the world origin the same update is [w, d + c x w] (first order).
   Matrix6 A = Matrix6::Identity();
   A.bottomLeftCorner<3, 3>() << 0.0, -c.z(), c.y(), c.z(), 0.0, -c.x(), -c.y(), c.x(), 0.0;
-  const int free = 6 - weak.count;
-  Basis B = Basis::Zero(6, free);
-  B.topLeftCorner<3, 3>().setIdentity();
-  for (int i = weak.count; i < 3; ++i) B.block<3, 1>(3, 3 + i - weak.count) = weak.axes.col(i);
-  const Basis AB = A * B;
+  const FreeBasis B = free_basis(weak);
+  const FreeBasis AB = A * B;
   const Reduced Hr = AB.transpose() * H * AB;
   const Eigen::LDLT<Reduced> ldlt(Hr);
   if (ldlt.info() != Eigen::Success)
@@ -79,6 +75,13 @@ Weak weak_translation(const Mat3& translation_information, double min_share) {
   // Eigenvalues ascending; at most two weak directions (three would leave no translation).
   while (w.count < 2 && es.eigenvalues()(w.count) / trace < min_share) ++w.count;
   return w;
+}
+
+FreeBasis free_basis(const Weak& weak) {
+  FreeBasis B = FreeBasis::Zero(6, 6 - weak.count);
+  B.topLeftCorner<3, 3>().setIdentity();
+  for (int i = weak.count; i < 3; ++i) B.block<3, 1>(3, 3 + i - weak.count) = weak.axes.col(i);
+  return B;
 }
 
 MatchTarget::MatchTarget(PointsWithNormals::Ptr c) : cloud(std::move(c)) {

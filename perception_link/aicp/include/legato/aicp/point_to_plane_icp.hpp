@@ -29,6 +29,10 @@ struct Weak {
   Vec3 pivot = Vec3::Zero();
 };
 Weak weak_translation(const Mat3& translation_information, double min_share);
+/// The directions a partial alignment solves for, as columns in [w, d] coordinates: every
+/// rotation, and the translations along the axes that are not weak (6 x (6 - count)).
+using FreeBasis = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 6>;
+FreeBasis free_basis(const Weak& weak);
 
 /// A reference cloud ready for matching.
 struct MatchTarget {
