@@ -193,6 +193,7 @@ AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, const Reading&
     return AicpOutcome::kDegenerate;
   }
   icp.t += slide;
+  icp.centroid += slide;  // the kept points, moved with the reading (the covariance's pivot)
   res.t_correction = icp.t;
   res.weak_directions = frozen.count;
   res.weak_axes = frozen.axes;
