@@ -4,9 +4,9 @@
 //  - The industrial area of Experiment 2 (30 x 5 m here): a reference at one end, readings
 //    0-24 m along it, walking on or turned back. Near, alignment succeeds with error <= 5 cm /
 //    1 deg; far, where the sweeps share too little to fix the position along the arena, it is
-//    aligned across the arena only (a partial alignment: along it the base stays where the
-//    estimator put it, and the covariance says so) or refused, never reported wrong; below 11 %
-//    overlap the reading becomes the reference.
+//    aligned in part (across the arena as near; along it only weak evidence, which the
+//    covariance says) or refused, never reported wrong; below 11 % overlap the reading becomes
+//    the reference.
 //  - A storage yard with crates at every angle: aligned out to 13 m from the reference; the
 //    normal check (AicpParams::min_normal_cos) keeps the crates' far sides from pulling.
 //  - A featureless corridor: the walls, floor and ceiling leave the axis unconstrained; the
@@ -161,7 +161,7 @@ void print(const char* what, const AicpResult& r, const Pose& truth) {
 struct Trial {
   double offset_m, yaw_deg;
   AicpResult result;
-  Pose truth, guess;
+  Pose truth;
 };
 
 /// Readings at each offset along x and yaw, against a fresh registrar holding the reference
@@ -178,7 +178,7 @@ std::vector<Trial> run_trials(const sim::World& w, const std::vector<double>& ya
       const Pose truth = standing(w, offset, 0.3, yaw);
       const Pose guess = with_error(truth, kSmallRotationError, kSmallTranslationError);
       const Reading reading = placed_with(true_sweep(w, truth, seed++), truth, guess);
-      t.push_back({offset, yaw, reg.process(reading), truth, guess});
+      t.push_back({offset, yaw, reg.process(reading), truth});
       char what[64];
       std::snprintf(what, sizeof what, "yaw %3.0f, %4.1f m", yaw, offset);
       print(what, t.back().result, truth);

@@ -124,8 +124,7 @@ TEST(AicpRegistrar, AlignsADegenerateCorridorOnlyAcrossItsAxis) {
     const Reading r = reading_with_error(*test::corridor(kNoise, 2), Mat3::Identity(), t_err);
     const AicpResult a = reg.process(r);
     EXPECT_LT(a.constraint_translation, 0.02)
-        << partial << " " << a.constraint_rotation << " " << a.residual_mean_m << " "
-        << a.residual_q_overlap_m;  // nothing fixes x
+        << "partial alignment " << partial;  // nothing fixes x
     if (!partial) {
       EXPECT_EQ(a.outcome, AicpOutcome::kDegenerate) << outcome_name(a.outcome);
       continue;
