@@ -75,12 +75,6 @@ double weakest_share(const Mat3& block) {
   return trace > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / trace : 0.0;
 }
 
-Mat3 skew(const Vec3& v) {
-  Mat3 m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
-
 /// Covariance of [w, d] about the kept points' centroid c: variance times the inverse
 /// information. With frozen translation directions (a partial alignment), about the base b: the
 /// inverse over the other directions, and weak_direction_sigma_m along the frozen ones.
@@ -172,19 +166,17 @@ AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, const Reading&
   const AicpOutcome partial = align_once(points, frozen, res, icp);
   if (partial != AicpOutcome::kAligned) return partial;
   const Vec3 base = icp.R * reading.p_w_b + icp.t;
-  // Along the weak directions, where the full alignment slid to: weak evidence, which the
-  // covariance there (weak_direction_sigma_m) weighs as such.
+  // Where the full alignment put the base: along the weak directions it slid there, weak
+  // evidence that the covariance (weak_direction_sigma_m) weighs as such; across them and in
+  // attitude it must agree with this one (in a corridor it slides along the axis only; a wrong
+  // guess that a floor makes look aligned does not).
+  const Vec3 full_minus_partial = base_full - base;
   Vec3 slide = Vec3::Zero();
   for (int i = 0; i < frozen.count; ++i)
-    slide += (base_full - base).dot(frozen.axes.col(i)) * frozen.axes.col(i);
+    slide += full_minus_partial.dot(frozen.axes.col(i)) * frozen.axes.col(i);
+  const Vec3 apart = full_minus_partial - slide;
   const double moved_m = (base + slide - reading.p_w_b).norm();
   const double turned_rad = Eigen::AngleAxisd(icp.R).angle();
-  // Where the full alignment went, across the weak directions and in attitude: in a corridor it
-  // slides along the axis only, so the two agree; a wrong guess that a floor makes look aligned
-  // does not.
-  Vec3 apart = base_full - base;
-  for (int i = 0; i < frozen.count; ++i)
-    apart -= apart.dot(frozen.axes.col(i)) * frozen.axes.col(i);
   const double apart_rad = Eigen::AngleAxisd(R_full * icp.R.transpose()).angle();
   if (moved_m > params_.partial_max_correction_m ||
       turned_rad > params_.partial_max_correction_rad ||
@@ -266,9 +258,9 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   double ss = 0.0;
   for (double r : icp.kept_residuals) ss += r * r;
   const double variance = ss / std::max(1.0, static_cast<double>(icp.kept - 6));
-  const Matrix6 cov_x =
-      alignment_covariance(icp.information, params_.covariance_inflation * variance, icp.frozen,
-                           icp.centroid, res.p_w_b, params_);
+  const Matrix6 cov_x = alignment_covariance(
+      icp.information, params_.covariance_inflation * variance,
+      Weak{res.weak_directions, res.weak_axes}, icp.centroid, res.p_w_b, params_);
   // [w, d] about the centroid c -> [base position (world), rotation vector (base frame)]:
   // dp = w x (p - c) + d, dtheta = R^T w.
   Matrix6 G = Matrix6::Zero();

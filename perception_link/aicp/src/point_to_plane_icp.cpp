@@ -54,7 +54,7 @@ Vec6 constrained_step(const Matrix6& H, const Vec6& g, const Vec3& c, const Weak
   using Reduced = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
   // About the world origin the same update is [w, d + c x w] (first order).
   Matrix6 A = Matrix6::Identity();
-  A.bottomLeftCorner<3, 3>() << 0.0, -c.z(), c.y(), c.z(), 0.0, -c.x(), -c.y(), c.x(), 0.0;
+  A.bottomLeftCorner<3, 3>() = skew(c);
   const FreeBasis B = free_basis(weak);
   const FreeBasis AB = A * B;
   const Reduced Hr = AB.transpose() * H * AB;
@@ -102,7 +102,6 @@ IcpResult point_to_plane_icp(const pcl::PointCloud<ReadingPoint>& reading,
                              const MatchTarget& reference, double keep_ratio,
                              const AicpParams& params, const Weak& frozen) {
   IcpResult res;
-  res.frozen = frozen;
   const PointsWithNormals& ref = *reference.cloud;
   if (reading.empty() || ref.empty()) return res;
   const double max_d2 = params.max_correspondence_m * params.max_correspondence_m;

@@ -55,7 +55,6 @@ struct IcpResult {
   /// inverse times the residual variance is the ICP's covariance.
   Matrix6 information = Matrix6::Zero();
   Vec3 centroid = Vec3::Zero();
-  Weak frozen;  // the translation directions left alone (the argument)
 };
 
 /// Instantiated for pcl::PointXYZ and pcl::PointNormal. A reading with normals (turned toward
