@@ -35,6 +35,23 @@ assert v["refused"] == 0 and v["attached"] >= v["windows"] - 1, v
 assert vo[0]["correction_magnitude_m"] > 0.0, vo[0]
 # The VO windows bring the drift down (paper Table II: 3.27 -> 1.67 cm/m).
 assert vo[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (vo[0], run)
+# vo_windows.csv: a row per window sent, back to back in time, each against the truth; at
+# exp1's trot the VO's scale error over the run is small and its covariance within a few times
+# its errors.
+w = list(csv.DictReader(open(sys.argv[2] + "/fog-imu-lo-vo/vo_windows.csv")))
+assert len(w) == v["windows"], (len(w), v)
+for a, b in zip(w, w[1:]):
+    assert float(a["start_s"]) < float(a["end_s"]) <= float(b["start_s"]), (a, b)
+for r in w:
+    for k in ("true_m", "measured_m", "error_m", "sigma_along_m", "nees_translation"):
+        assert math.isfinite(float(r[k])) and float(r[k]) >= 0.0, r
+path = sum(float(r["true_m"]) for r in w)
+along = sum(float(r["error_along_m"]) for r in w)
+nees = statistics.median(float(r["nees_translation"]) for r in w)
+print("vo_windows: %d windows over %.2f m, scale error %.2f %%, median NEES %.2f"
+      % (len(w), path, 100 * along / path, nees))
+# Seed 3: 11 windows over 5.91 m, -0.76 %, median NEES 6.1 (the 3-D mean is 3 when exact).
+assert abs(along) < 0.03 * path and nees < 10.0, (along, path, nees)
 # AICP: exp1's LIDAR at 10 RPM sweeps every 3 s; the first sweep is the reference and the others
 # align to it and reach the estimator 610 ms after their end (seed 3: 8 and 8 of 9 aligned).
 # Being localised against the reference, the pose error at each sweep (eq. 11) falls by more

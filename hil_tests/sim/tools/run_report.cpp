@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 
 namespace legato::tools {
@@ -249,6 +250,37 @@ void write_json(const std::string& path, const ReportContext& ctx,
   if (!out.flush()) throw std::runtime_error("cannot write " + path);
 }
 
+namespace {
+
+/// vo_windows.csv: each VO window against the truth. The error is split along the true motion
+/// (the VO's scale) and across it, each beside the standard deviation the covariance gives
+/// there; nees is the translation error's squared Mahalanobis length (3 on average for a
+/// covariance that is right).
+void write_vo_windows_csv(const RunResult& r, const std::string& path) {
+  std::ofstream f(path);
+  f << "start_s,end_s,inliers,true_m,measured_m,error_m,error_along_m,sigma_along_m,"
+       "error_across_m,nees_translation,rotation_error_deg\n";
+  const std::int64_t t0 = r.truth.empty() ? 0 : r.truth.front().time_ns;
+  for (const VoWindowRecord& w : r.vo_windows) {
+    const Vec3 e = w.translation - w.true_translation;
+    const double moved = w.true_translation.norm();
+    const Vec3 u = moved > 1e-6 ? Vec3(w.true_translation / moved) : Vec3::UnitX();
+    const Mat3 P = w.covariance.topLeftCorner<3, 3>();
+    const double along = e.dot(u);
+    const double nees = e.dot(P.ldlt().solve(e));
+    const double rot =
+        Eigen::AngleAxisd(w.true_rotation.transpose() * w.rotation.toRotationMatrix()).angle() *
+        180.0 / std::numbers::pi;
+    f << 1e-9 * static_cast<double>(w.start_ns - t0) << ","
+      << 1e-9 * static_cast<double>(w.end_ns - t0) << "," << w.inliers << "," << moved << ","
+      << w.translation.norm() << "," << e.norm() << "," << along << "," << std::sqrt(u.dot(P * u))
+      << "," << (e - along * u).norm() << "," << nees << "," << rot << "\n";
+  }
+  if (!f.flush()) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace
+
 void write_run_files(const std::string& dir, const ReportContext& ctx, const RunResult& r) {
   const std::string d = dir + "/" + run_dir_name(r);
   std::filesystem::create_directories(d);
@@ -287,6 +319,7 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
     }
     if (!f.flush()) throw std::runtime_error("cannot write " + d + "/aicp_sweeps.csv");
   }
+  if (!r.vo_windows.empty()) write_vo_windows_csv(r, d + "/vo_windows.csv");
 }
 
 void write_report_md(const std::string& dir, const ReportContext& ctx,

@@ -261,6 +261,8 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
         if (vo::is_failure(fr.outcome)) ++r.result.vo.failed;
         if (m) {
           ++r.result.vo.windows;
+          r.result.vo_windows.push_back(
+              {m->t_start_ns, m->t_end_ns, m->translation, m->rotation, m->covariance, m->inliers});
           r.in_flight.push_back({k + latency_ticks, to_correction(*m, r.next_sequence++)});
         }
       }
@@ -302,6 +304,15 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
         s.reading_error_m = (dq * s.reading_position + dp - truth).norm();
         s.icp_error_m = (dq * s.icp_position() + dp - truth).norm();
       }
+    }
+    // Each VO window's true motion: the truth's base at its end in its base frame at its start.
+    for (VoWindowRecord& w : r.vo_windows) {
+      const auto at = [&](std::int64_t ns) {
+        return motion.pose(1e-9 * static_cast<double>(ns - sim_specs.front().start_time_ns));
+      };
+      const sim::BasePose a = at(w.start_ns), b = at(w.end_ns);
+      w.true_translation = a.rotation.transpose() * (b.position - a.position);
+      w.true_rotation = a.rotation.transpose() * b.rotation;
     }
     r.duration_s = duration;
     r.distance_m = distance;

@@ -43,6 +43,18 @@ struct RunSpec {
   std::string config = "imu-lo";
 };
 
+/// One VO window as it was sent to the estimator (vo_windows.csv, docs/visual_odometry.md): the
+/// motion it measured with its covariance, beside the true motion over the same interval.
+struct VoWindowRecord {
+  std::int64_t start_ns = 0, end_ns = 0;
+  Vec3 translation = Vec3::Zero();  // measured, in the base frame at the start
+  Quat rotation = Quat::Identity();
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();  // [t, rot]
+  int inliers = 0;
+  Vec3 true_translation = Vec3::Zero();  // from the ground truth, when the run ends
+  Mat3 true_rotation = Mat3::Identity();
+};
+
 struct VoRunStatistics {
   long frames = 0;
   long tracked = 0;
@@ -74,6 +86,7 @@ struct RunResult {
   VoRunStatistics vo;
   AicpRunStatistics aicp;
   std::vector<AicpSweepRecord> aicp_sweeps;  // IMU-LO-AICP, IMU-LO-VO-AICP: every sweep
+  std::vector<VoWindowRecord> vo_windows;    // IMU-LO-VO, IMU-LO-VO-AICP: every window sent
   /// Mean distance by which the applied corrections moved the published position (m per
   /// correction, from the tick before the correction reached the estimator to when its
   /// re-filtering reached the head); 0 without corrections.
