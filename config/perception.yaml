@@ -13,7 +13,7 @@ vo:                            # the VO's tuning; every key is optional (docs/vi
   target_features: 1500
   window_s: 2.5                # the N-frame window of paper eq. 6 (N ~ 2-3 s)
   min_inliers: 25
-  keyframe_min_inliers: 120
+  keyframe_min_inliers: 40
 
 aicp:                          # AICP's tuning; every key is optional (docs/aicp.md)
   # The success tests' alpha (paper eq. 7-9) at 1.5 range sigmas of the LIDAR: the simulated

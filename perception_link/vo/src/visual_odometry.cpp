@@ -54,6 +54,7 @@ void VisualOdometry::start_key(std::int64_t capture_ns, const BasePosePrior* pri
   std::swap(key_, cur_);
   key_ns_ = capture_ns;
   key_prior_ = prior != nullptr ? std::optional<BasePosePrior>(*prior) : std::nullopt;
+  key_first_inliers_ = 0;
   ++counters_.keyframes;
 }
 
@@ -176,10 +177,14 @@ FrameReport VisualOdometry::process(std::int64_t capture_ns, const cv::Mat& grey
       static_cast<double>(capture_ns - window_start_ns_) >= params_.window_s * 1e9;
   // A window closes on a key frame, so that the next one starts from it with no uncertainty of
   // its own (its frames' errors relative to one key are correlated: chaining two windows through
-  // a shared key would count that key's error twice, or not at all).
+  // a shared key would count that key's error twice, or not at all). Otherwise the key is kept
+  // until the inliers fall below a share of those its first tracked frame had: a key replaced
+  // at every frame chains motions of a fraction of a pixel, and their errors, which lean one
+  // way, add up (docs/visual_odometry.md: 8-15 % of the crawl at 256 x 256).
+  if (key_first_inliers_ == 0) key_first_inliers_ = e.inliers;
   const bool new_key =
       window_closes || e.inliers < params_.keyframe_min_inliers ||
-      e.inliers < params_.keyframe_inlier_fraction * static_cast<double>(key_.features.size());
+      e.inliers < params_.keyframe_inlier_fraction * static_cast<double>(key_first_inliers_);
   if (window_closes) {
     VoMeasurement m = to_measurement(start_cur, capture_ns);
     m.t_start_ns = window_start_ns_;
@@ -276,6 +281,7 @@ void VisualOdometry::promote_previous_to_key() {
   key_prior_ = prev_prior_;
   key_last_ = UncertainPose{};
   have_prev_ = false;
+  key_first_inliers_ = 0;
   ++counters_.keyframes;
 }
 

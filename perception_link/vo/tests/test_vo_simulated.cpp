@@ -4,6 +4,8 @@
 // phase: no measurement there, and no wrong measurement anywhere.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -41,13 +43,21 @@ struct SequenceResult {
   VoCounters counters;
 };
 
-/// exp1 for `seconds`, lights out during `dark` (ambient 0.02), and during `blur` the trunk
-/// jolts (1.5 rad/s during each exposure, as after mis-timed footsteps) under a 40 ms low-light
-/// shutter: motion blur of about 20 px (paper Fig. 3).
-SequenceResult run_sequence(double seconds, Phase dark, Phase blur) {
+/// The camera of a sequence: its image size and frame rate.
+struct Camera {
+  int size_px = 512;
+  double rate_hz = 10.0;
+};
+
+/// A scenario (exp1 unless named) for `seconds`, lights out during `dark` (ambient 0.02), and
+/// during `blur` the trunk jolts (1.5 rad/s during each exposure, as after mis-timed footsteps)
+/// under a 40 ms low-light shutter: motion blur of about 20 px (paper Fig. 3).
+SequenceResult run_sequence(double seconds, Phase dark, Phase blur, Camera camera_of = {},
+                            const char* scenario = "exp1") {
   const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   sim::Scenario sc;
-  EXPECT_TRUE(sim::make_scenario("exp1", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
+  EXPECT_TRUE(
+      sim::make_scenario(scenario, sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
   if (dark.end_s > 0.0)
     sc.world.lighting = {{0.0, 1.0}, {dark.start_s - 2.0, 0.02}, {dark.end_s, 1.0}};
   const sim::World world(sc.world);
@@ -58,7 +68,9 @@ SequenceResult run_sequence(double seconds, Phase dark, Phase blur) {
   sim::imu_profile_by_name("fog", s.imu);
   s.joints = sim::hyq_joint_sensors();
   sim::RobotSimulator robot(cfg.robot, cfg.nominal_q, s);
-  sim::StereoCameraSpec spec = sim::camera_spec_for_size(512, 512, 10.0);
+  sim::StereoCameraSpec spec =
+      sim::camera_spec_for_size(camera_of.size_px, camera_of.size_px, camera_of.rate_hz);
+  const long frame_every = std::lround(1000.0 / camera_of.rate_hz);
   sim::StereoCamera camera(spec, world);
   sim::StereoCameraSpec long_spec = spec;
   long_spec.exposure_s = 0.04;
@@ -81,7 +93,7 @@ SequenceResult run_sequence(double seconds, Phase dark, Phase blur) {
     const sim::SimSample& smp = robot.step();
     if (k > 0) path += (smp.truth.position - last).norm();
     last = smp.truth.position;
-    if (k != next_frame * 100) continue;
+    if (k != next_frame * frame_every) continue;
     ++next_frame;
     const double t = robot.time_s();
     const double sign = (next_frame % 2 == 0) ? 1.0 : -1.0;
@@ -186,6 +198,38 @@ TEST(VoSimulated, Exp1DriftOverTenMetreWindows) {
   EXPECT_LE(worst_t, 0.02);
   EXPECT_LE(worst_r, 0.05);
   EXPECT_LT(nees, 3.0 * 3.0);  // the covariance covers the error (3-D mean NEES 3 if exact)
+}
+
+TEST(VoSimulated, KeepsItsKeyFrameOnACrawlAtLowResolution) {
+  // log2's crawl (about 3 cm/s) seen by the camera of make demo's logs, 256 x 256 at 5 Hz: ~85
+  // inliers a frame, and a few pixels of flow over a 2.6 s window. The old rule replaced the key
+  // below 120 inliers, so at every frame (286 key frames of 300): the windows chained steps of a
+  // fraction of a pixel, with a median error of 19.5 mm on 7 cm and 8.3 % of the path along
+  // the motion. Kept while it tracks, the key spans the window: 25 key frames, 6.4 mm, -5.0 %.
+  const SequenceResult r = run_sequence(60.0, Phase{}, Phase{}, Camera{256, 5.0}, "log2");
+  std::printf("frames %llu, measurements %llu, key frames %llu\n",
+              static_cast<unsigned long long>(r.counters.frames),
+              static_cast<unsigned long long>(r.counters.measurements),
+              static_cast<unsigned long long>(r.counters.keyframes));
+  ASSERT_GE(r.measurements.size(), 15U);
+  EXPECT_LT(r.counters.keyframes, r.counters.frames / 4);
+  std::vector<double> errors;
+  double along = 0.0, path = 0.0;
+  for (const VoMeasurement& m : r.measurements) {
+    Eigen::Vector3d t;
+    Eigen::Quaterniond q;
+    true_motion(truth_at(r, m.t_start_ns), truth_at(r, m.t_end_ns), t, q);
+    errors.push_back((m.translation - t).norm());
+    if (t.norm() > 1e-6) along += (m.translation - t).dot(t.normalized());
+    path += t.norm();
+  }
+  std::nth_element(errors.begin(), errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2),
+                   errors.end());
+  const double median = errors[errors.size() / 2];
+  std::printf("median window error %.1f mm; along the motion %.2f %% of %.2f m\n", 1e3 * median,
+              100.0 * along / path, path);
+  EXPECT_LT(median, 0.008);
+  EXPECT_LT(std::abs(along), 0.06 * path);
 }
 
 }  // namespace

@@ -117,7 +117,8 @@ class VisualOdometry {
   bool have_key_ = false;
   std::int64_t key_ns_ = 0;
   std::optional<BasePosePrior> key_prior_, prev_prior_;
-  bool have_prev_ = false;  // prev_ is a tracked frame other than the key
+  bool have_prev_ = false;     // prev_ is a tracked frame other than the key
+  int key_first_inliers_ = 0;  // inliers of the first frame tracked against the key (0: none yet)
   UncertainPose odom_key_, odom_cam_;
   // Constant-velocity prior: the last tracked frame's pose in the key and its time.
   bool have_last_ = false;

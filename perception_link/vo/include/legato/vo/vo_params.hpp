@@ -32,8 +32,8 @@ struct VoParams {
   double min_depth_fraction = 0.05;  // fraction of pixels with depth below: no depth
   double blur_ratio = 0.45;          // sharpness below this fraction of the recent good frames
   // Key frames: replaced when the inliers fall below this many.
-  int keyframe_min_inliers = 120;
-  double keyframe_inlier_fraction = 0.5;  // ... or below this fraction of the key's features
+  int keyframe_min_inliers = 40;
+  double keyframe_inlier_fraction = 0.5;  // ... or below this share of its first tracked frame's
   // The window of paper eq. 6: relative motion over N frames spanning about window_s.
   double window_s = 2.5;
   // Covariance: the reprojection scatter is floored at this (level-0 px, 1 sigma) and the
