@@ -154,16 +154,23 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
   }
   for (const auto& r : runs) {
     if (r.vo.frames == 0) continue;
+    // The estimator counts the gated corrections of all sources: with AICP they are not the VO's.
+    const auto gated_count = static_cast<unsigned long long>(r.counters.corrections_gated);
+    char gated_text[96];
+    if (r.aicp.sweeps > 0)
+      std::snprintf(gated_text, sizeof gated_text,
+                    "the estimator gated %llu corrections, VO and AICP together", gated_count);
+    else
+      std::snprintf(gated_text, sizeof gated_text, "%llu of them gated by the Mahalanobis test",
+                    gated_count);
     std::fprintf(out,
                  "VO %s %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached "
-                 "(%llu of them gated by the Mahalanobis test), %ld refused by the estimator, %ld "
+                 "(%s), %ld refused by the estimator, %ld "
                  "still in flight at the end; %.0f inliers per frame, %.1f ms per frame; "
                  "corrections moved the published position by %.2f cm on average\n",
                  r.imu.c_str(), pretty_config(r.config), r.vo.frames, r.vo.tracked, r.vo.failed,
-                 r.vo.windows, r.vo.attached,
-                 static_cast<unsigned long long>(r.counters.corrections_gated), r.vo.refused,
-                 r.vo.pending, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
-                 100.0 * r.correction_magnitude_m);
+                 r.vo.windows, r.vo.attached, gated_text, r.vo.refused, r.vo.pending,
+                 r.vo.mean_inliers, r.vo.vo_ms_per_frame, 100.0 * r.correction_magnitude_m);
   }
   for (const auto& r : runs) {
     const AicpRunStatistics& a = r.aicp;
