@@ -15,7 +15,8 @@ if(LEGATO_BUILD_TESTS)
 endif()
 
 if(LEGATO_BUILD_TESTS)
-  # The simulated robot of Experiment 1 through the VO (renders ~900 frames): release only.
+  # The simulated robot of Experiment 1 and of log2 through the VO (renders ~1200 frames):
+  # release only.
   legato_add_test(NAME vo_simulated_test SOURCES tests/test_vo_simulated.cpp
                   LIBS legato_vo legato_sim legato_config LABELS sim)
 endif()

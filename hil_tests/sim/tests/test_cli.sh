@@ -50,7 +50,7 @@ along = sum(float(r["error_along_m"]) for r in w)
 nees = statistics.median(float(r["nees_translation"]) for r in w)
 print("vo_windows: %d windows over %.2f m, scale error %.2f %%, median NEES %.2f"
       % (len(w), path, 100 * along / path, nees))
-# Seed 3: 11 windows over 5.91 m, -0.76 %, median NEES 6.1 (the 3-D mean is 3 when exact).
+# Seed 3: 11 windows over 5.91 m, -0.11 %, median NEES 6.7 (the 3-D mean is 3 when exact).
 assert abs(along) < 0.03 * path and nees < 10.0, (along, path, nees)
 # AICP: exp1's LIDAR at 10 RPM sweeps every 3 s; the first sweep is the reference and the others
 # align to it and reach the estimator 610 ms after their end (seed 3: 8 and 8 of 9 aligned).

@@ -1,7 +1,8 @@
 // The VO on the simulated robot of Experiment 1 (paper §VII-A): the lab, trotting forward and
 // back at 0.3 m/s, the Multisense head at 10 Hz (512 x 512 here, the 1024 x 1024 optics scaled).
 // Drift of the chained VO windows over 10 m of path, and failure detection in a dark and a blur
-// phase: no measurement there, and no wrong measurement anywhere.
+// phase: no measurement there, and no wrong measurement anywhere. And log2's crawl at the low
+// resolution of make demo's logs, where the key frame must outlive a frame.
 #include <gtest/gtest.h>
 
 #include <algorithm>
