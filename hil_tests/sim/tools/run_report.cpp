@@ -157,7 +157,7 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
     // The estimator counts the gated corrections of all sources: with AICP they are not the VO's.
     const auto gated_count = static_cast<unsigned long long>(r.counters.corrections_gated);
     char gated_text[96];
-    if (r.aicp.sweeps > 0)
+    if (config_uses_aicp(r.config))
       std::snprintf(gated_text, sizeof gated_text,
                     "the estimator gated %llu corrections, VO and AICP together", gated_count);
     else
