@@ -15,11 +15,12 @@ kernels="${HIL_KERNELS:-generic rt}"
 rt_exclude="${HIL_RT_EXCLUDE:-hil_rig_canopen|hil_rig_can_utils|hil_rig_vo|hil_rig_aicp}"
 # What the rig tests need but not the VM, made here on the host's cores before it boots: each
 # test run with RIG_PREPARE=1 writes its config and its offline run (rig_lib.sh's offline(), kept
-# in build/release/hil_rig_cache under a key of its inputs), the VO and AICP tests their player's
-# run with its camera frames and LIDAR lines (prepare_play), and stops. In the emulated VM the
-# offline runs took 7-17 s each, the players' runs 47 s (VO, 150 frames) and 12 s (AICP).
+# in build/release/hil_rig_cache under a key of its inputs), its player's run (play_setup; the VO
+# and AICP tests' with their camera frames and LIDAR lines, prepare_play), and stops. In the
+# emulated VM the offline runs took 7-17 s each, the players' runs 47 s (VO, 150 frames) and 12 s
+# (AICP).
 bin="$PWD/build/release/bin"
-for t in estimate canopen faults vo aicp; do
+for t in estimate canopen faults can_utils vo aicp; do
   case "$t" in vo | aicp) [ -x "$bin/legato-perception" ] || continue ;; esac
   RIG_PREPARE=1 bash "hil_tests/rig/test_$t.sh" "$bin" "$PWD/build/release/hil_rig/$t" >/dev/null &
 done

@@ -60,14 +60,25 @@ XSENS_IMU=(-e 's/protocol: legato_fd          #/protocol: xsens_mti          #/'
 shm_of() { sed -n 's|^ *shm_name: \(/[^ ]*\).*|\1|p' "$1"; }
 
 # start_legato CONFIG LOGDIR [extra args...]: legato in the background (its stdout/stderr in
-# LOGDIR/legato.out); sets LEGATO_PID.
+# LOGDIR/legato.out); sets LEGATO_PID. Returns once legato says "running" (its buses open, its RT
+# thread in the loop), within LEGATO_READY_S (60 s): a player started earlier sends its first
+# samples before legato's sockets exist. That happened in CI on the PREEMPT_RT kernel, where the
+# player's simulation at SCHED_FIFO starves a legato still starting up: 36 samples lost.
 start_legato() {
-  local config="$1" logdir="$2"
+  local config="$1" logdir="$2" waited=0
   shift 2
   mkdir -p "$logdir"
   "${LEGATO:-$BIN/legato}" run --config "$config" --log-dir "$logdir" "$@" >"$logdir/legato.out" 2>&1 &
   LEGATO_PID=$!
   PIDS+=("$LEGATO_PID")
+  until grep -q '^legato: running' "$logdir/legato.out"; do
+    kill -0 "$LEGATO_PID" 2>/dev/null \
+      || fail "legato exited while starting: $(tail -5 "$logdir/legato.out")"
+    [ "$waited" -lt $((${LEGATO_READY_S:-60} * 10)) ] \
+      || fail "legato did not say 'running' within ${LEGATO_READY_S:-60} s: $(tail -5 "$logdir/legato.out")"
+    sleep 0.1
+    waited=$((waited + 1))
+  done
 }
 
 # start_reader CONFIG CSV: the example controller reading the shared memory at READER_RATE
@@ -98,13 +109,24 @@ less() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
 # summary_get FILE KEY: the number after "KEY " in legato's exit summary.
 summary_get() { grep -o "$2 [0-9]*" "$1" | head -1 | awk '{print $NF}'; }
 
-# play CONFIG SCENARIO SECONDS IMU TRUTH [extra args]: legato-sim play above legato's priority
-# (the devices do not wait for legato), after legato has had time to open its buses.
+# play_setup CONFIG SCENARIO SECONDS IMU: the player's run for play (below), in PLAY_ARGS, kept
+# in RIG_CACHE/play_<test>. It is simulated now, before legato starts: with RIG_PREPARE=1 on the
+# host (scripts/test_hil.sh), else here (in the VM it loads what the host made, or simulates it).
+# A player that simulated its run after legato started, at SCHED_FIFO, starved legato's start-up
+# and then outlasted its 5 s wait for the first IMU sample.
+play_setup() {
+  PLAY_ARGS=(--scenario "$2" --config "$1" --duration "$3" --imu "$4" --rate "$RATE"
+             --prepared "$RIG_CACHE/play_$(basename "$WORK")")
+  "$BIN/legato-sim" play "${PLAY_ARGS[@]}" --prepare-only >"$WORK/prepare_play.out" 2>&1 \
+    || fail "preparing the player's run: $(cat "$WORK/prepare_play.out")"
+}
+
+# play TRUTH [extra args]: legato-sim play of play_setup's run above legato's priority (the
+# devices do not wait for legato), after legato has had time to open its buses.
 play() {
-  local config="$1" scenario="$2" seconds="$3" imu="$4" truth="$5"
-  shift 5
-  chrt -f 85 "$BIN/legato-sim" play --scenario "$scenario" --config "$config" --duration "$seconds" \
-    --imu "$imu" --truth "$truth" --start-delay 1.5 --rate "$RATE" "$@"
+  local truth="$1"
+  shift
+  chrt -f 85 "$BIN/legato-sim" play "${PLAY_ARGS[@]}" --truth "$truth" --start-delay 1.5 "$@"
 }
 
 # offline CONFIG SECONDS IMU JSON: the same scenario through the estimator offline, same rate;

@@ -8,14 +8,16 @@
 #   test_can_utils.sh BIN WORK
 BIN="$1" WORK="$2"
 source "$(dirname "$0")/rig_lib.sh"
-require_vcan
-command -v candump >/dev/null && command -v canplayer >/dev/null \
-  || fail "can-utils missing (scripts/setup.sh installs it)"
 rm -rf "$WORK" && mkdir -p "$WORK"
 SECONDS_TO_PLAY=12
 samples=$((SECONDS_TO_PLAY * RATE))
 
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml" "${FOG_NOISE[@]}"
+play_setup "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" fog
+prepared
+require_vcan
+command -v candump >/dev/null && command -v canplayer >/dev/null \
+  || fail "can-utils missing (scripts/setup.sh installs it)"
 # candump writes to the guest's tmpfs: a write to the 9p share can block long enough to
 # overflow its socket.
 DUMP=/tmp/rig_candump_$$.log
@@ -23,7 +25,7 @@ chrt -f 84 candump -L -r 8388608 vcan0 vcan1 vcan2 vcan3 vcan4 >"$DUMP" 2>"$WORK
 DUMP_PID=$!
 PIDS+=("$DUMP_PID")
 start_legato "$WORK/config.yaml" "$WORK/live"
-play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" fog "$WORK/truth.csv"
+play "$WORK/truth.csv"
 settle
 stop "$LEGATO_PID" || fail "live legato exited with $?"
 kill -TERM "$DUMP_PID"; wait "$DUMP_PID" || true
@@ -42,7 +44,6 @@ note "candump: $((3 * samples)) MIT replies on each leg bus"
 
 # 2. canplayer drives a second legato from the log.
 start_legato "$WORK/config.yaml" "$WORK/replayed"
-sleep 1.5
 timeout 120 chrt -f 85 canplayer -I "$DUMP" || fail "canplayer failed or took over 120 s"
 settle
 stop "$LEGATO_PID" || fail "canplayer-driven legato exited with $?"

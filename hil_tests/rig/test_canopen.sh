@@ -9,12 +9,13 @@ rm -rf "$WORK" && mkdir -p "$WORK"
 
 make_config "$REPO/config/examples/hyq_canopen.yaml" "$WORK/config.yaml"
 offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+play_setup "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems
 prepared
 require_vcan
 grep -q "protocol: canopen402" "$WORK/config.yaml" || fail "the example is not CANopen"
 start_legato "$WORK/config.yaml" "$WORK/log"
 start_reader "$WORK/config.yaml" "$WORK/reader.csv"
-play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems "$WORK/truth.csv"
+play "$WORK/truth.csv"
 settle
 stop "$READER_PID" || fail "the state reader failed"
 kill -TERM "$LEGATO_PID"

@@ -11,11 +11,12 @@ rm -rf "$WORK" && mkdir -p "$WORK"
 
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml" "${XSENS_IMU[@]}"
 offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" mems "$WORK/offline.json"
+play_setup "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems
 prepared
 require_vcan
 LEGATO="$BIN/legato-alloc-count" start_legato "$WORK/config.yaml" "$WORK/log"
 start_reader "$WORK/config.yaml" "$WORK/reader.csv"
-play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems "$WORK/truth.csv" | tee "$WORK/play.out"
+play "$WORK/truth.csv" | tee "$WORK/play.out"
 settle
 stop "$READER_PID" || fail "the state reader failed ($(cat "$WORK/reader.csv.out"))"
 stop "$LEGATO_PID" || fail "legato exited with $? ($(tail -5 "$WORK/log/legato.out"))"

@@ -12,11 +12,12 @@ SECONDS_TO_PLAY=26
 make_config "$REPO/config/hyq.yaml" "$WORK/config.yaml" "${FOG_NOISE[@]}"
 grep -q "protocol: legato_fd" "$WORK/config.yaml" || fail "hyq.yaml's IMU is not legato_fd"
 offline "$WORK/config.yaml" "$SECONDS_TO_PLAY" fog "$WORK/offline.json"
+play_setup "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" fog
 prepared
 require_vcan
 start_legato "$WORK/config.yaml" "$WORK/log"
 start_reader "$WORK/config.yaml" "$WORK/reader.csv"
-play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" fog "$WORK/truth.csv" \
+play "$WORK/truth.csv" \
   --fault imu-gap@12:0.02 --fault bus-silent@15:1:lf --fault garbage@18:3:5000 \
   --fault error-passive@22:1:rf --fault bus-off@24:1.5:rh | tee "$WORK/play.out"
 settle

@@ -35,12 +35,13 @@ grep -q "chmod 600" "$WORK/badkey.out" || fail "a 0644 key: no fix given: $(cat 
 note "a key file others can read is refused: $(grep chmod "$WORK/badkey.out")"
 chmod 600 "$WORK/link.key"
 
+play_setup "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems
 LEGATO="$BIN/legato-alloc-count" start_legato "$WORK/config.yaml" "$WORK/log"
 chrt -f 70 "$BIN/legato-link-probe" echo --bind 127.0.0.1:17301 --peer 127.0.0.1:17300 \
   --key "$WORK/link.key" --rate 2 --duration 120 >"$WORK/echo.out" 2>&1 &
 ECHO_PID=$!
 PIDS+=("$ECHO_PID")
-play "$WORK/config.yaml" exp1 "$SECONDS_TO_PLAY" mems "$WORK/truth.csv" >"$WORK/play.out"
+play "$WORK/truth.csv" >"$WORK/play.out"
 wait "$ECHO_PID" || fail "the echo probe failed: $(cat "$WORK/echo.out")"
 settle
 stop "$LEGATO_PID" || fail "legato exited with $? ($(tail -5 "$WORK/log/legato.out"))"

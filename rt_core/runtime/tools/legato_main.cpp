@@ -230,6 +230,7 @@ int run_command(const RunArgs& args) {
     injector = std::make_unique<CorrectionInjector>(*corrections, shm, args.synthetic_hz, 0.5);
   }
   std::atomic<bool> stop{false};
+  std::atomic<bool> looping{false};
   std::atomic<bool> finished{false};
   RtSetupResult setup;
   std::thread rt([&] {
@@ -240,16 +241,25 @@ int run_command(const RunArgs& args) {
     setup = make_thread_realtime(ro);
     for (const std::string& w : setup.warnings) push_event(*rings, 0, "WARNING %.110s", w.c_str());
     alloc_probe_arm_this_thread();
+    looping.store(true);
     loop.run(stop);
     alloc_probe_disarm_this_thread();
     finished.store(true);
   });
-  std::fprintf(stderr, "legato: running (%s), state in shared memory %s%s%s\n",
-               args.no_rt ? "--no-rt" : "real-time requested", shm.c_str(),
-               args.log_dir.empty() ? "" : ", logs in ", args.log_dir.c_str());
+  // "running" is said once the RT thread is in its loop (its memory locked and prefaulted, the
+  // buses open since DeviceSet): a supervisor or a test that waits for the line before starting
+  // the devices loses no frame to start-up.
+  bool said_running = false;
   int signal_seen = 0;
   while (!finished.load()) {
-    timespec ts{0, 50'000'000};
+    if (!said_running && looping.load()) {
+      std::fprintf(stderr, "legato: running (%s), state in shared memory %s%s%s\n",
+                   args.no_rt ? "--no-rt" : "real-time requested", shm.c_str(),
+                   args.log_dir.empty() ? "" : ", logs in ", args.log_dir.c_str());
+      said_running = true;
+    }
+    // 5 ms until the loop runs (the line above), then 50 ms: how soon a stop signal is seen.
+    timespec ts{0, said_running ? 50'000'000 : 5'000'000};
     const int sig = sigtimedwait(&stop_signals, nullptr, &ts);
     if (sig > 0) {
       signal_seen = sig;
