@@ -21,7 +21,7 @@ if(LEGATO_BUILD_TESTS)
   if(LEGATO_BUILD_PERCEPTION)
     add_test(NAME sim_cli_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_cli.sh
              $<TARGET_FILE:legato-sim>)
-    set_tests_properties(sim_cli_test PROPERTIES LABELS sim)
+    set_tests_properties(sim_cli_test PROPERTIES LABELS sim COST 90)
   endif()
   # World geometry, camera and LIDAR against closed-form geometry.
   legato_add_test(NAME sim_simulator_test SOURCES tests/test_simulator.cpp

@@ -24,6 +24,7 @@ if(LEGATO_BUILD_TESTS)
   legato_add_test(NAME aicp_sim_arena_test
                   SOURCES tests/test_aicp_sim_arena.cpp tests/test_lidar_dataset_sim.cpp
                   LIBS legato_aicp legato_sim legato_config LABELS sim)
+  set_tests_properties(aicp_sim_arena_test PROPERTIES COST 70)
   # Real scans from ../shared/data/libpointmatcher_clouds (skips when absent).
   legato_add_test(NAME aicp_realdata_test SOURCES tests/test_aicp_realdata.cpp LIBS legato_aicp
                   LABELS realdata)

@@ -19,6 +19,9 @@ if(LEGATO_BUILD_TESTS)
   # release only.
   legato_add_test(NAME vo_simulated_test SOURCES tests/test_vo_simulated.cpp
                   LIBS legato_vo legato_sim legato_config LABELS sim)
+  # The longest release test (about 3 minutes): ctest starts it first on a fresh clone (COST is
+  # its estimate of the seconds; later runs use their measured times).
+  set_tests_properties(vo_simulated_test PROPERTIES COST 190)
 endif()
 
 if(LEGATO_BUILD_TESTS)
