@@ -122,7 +122,8 @@ play_setup() {
 }
 
 # play TRUTH [extra args]: legato-sim play of play_setup's run above legato's priority (the
-# devices do not wait for legato), after legato has had time to open its buses.
+# devices do not wait for legato). start_legato has waited for legato's buses; the 1.5 s start
+# delay is a margin.
 play() {
   local truth="$1"
   shift
