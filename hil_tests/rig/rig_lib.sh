@@ -117,8 +117,7 @@ summary_get() { grep -o "$2 [0-9]*" "$1" | head -1 | awk '{print $NF}'; }
 play_setup() {
   PLAY_ARGS=(--scenario "$2" --config "$1" --duration "$3" --imu "$4" --rate "$RATE"
              --prepared "$RIG_CACHE/play_$(basename "$WORK")")
-  "$BIN/legato-sim" play "${PLAY_ARGS[@]}" --prepare-only >"$WORK/prepare_play.out" 2>&1 \
-    || fail "preparing the player's run: $(cat "$WORK/prepare_play.out")"
+  prepare_now 0 0 "${PLAY_ARGS[@]}"
 }
 
 # play TRUTH [extra args]: legato-sim play of play_setup's run above legato's priority (the
@@ -166,19 +165,24 @@ perception_netns() {
   ip -n "$ns" link set "$there" up
 }
 
-# prepare_play LIDAR CAMERA ARGS...: with RIG_PREPARE=1, what `legato-sim play ARGS` simulates
-# before it plays (the run, its LIDAR lines when LIDAR is 1, its camera frames when CAMERA is 1)
-# made now into ARGS' --prepared folder (`--prepare-only`, the streams into scratch folders of
-# WORK); the play in the VM then loads it instead of simulating and rendering it there. Without
-# RIG_PREPARE, nothing.
-prepare_play() {
+# prepare_now LIDAR CAMERA ARGS...: what `legato-sim play ARGS` simulates before it plays (the
+# run, its LIDAR lines when LIDAR is 1, its camera frames when CAMERA is 1) made now into ARGS'
+# --prepared folder (`--prepare-only`, the streams into scratch folders of WORK), or loaded from
+# there when it is up to date.
+prepare_now() {
   local lidar="$1" camera="$2" streams=()
   shift 2
-  [ "${RIG_PREPARE:-0}" = 1 ] || return 0
   [ "$lidar" = 1 ] && streams+=(--lidar-stream "$WORK/prepare_lidar")
   [ "$camera" = 1 ] && streams+=(--camera-stream "$WORK/prepare_camera")
   "$BIN/legato-sim" play "$@" "${streams[@]}" --prepare-only >"$WORK/prepare_play.out" 2>&1 \
     || fail "preparing the player's run: $(cat "$WORK/prepare_play.out")"
+}
+
+# prepare_play LIDAR CAMERA ARGS...: prepare_now with RIG_PREPARE=1 (on the host); the play in
+# the VM then loads it instead of simulating and rendering it there. Without RIG_PREPARE, nothing.
+prepare_play() {
+  [ "${RIG_PREPARE:-0}" = 1 ] || return 0
+  prepare_now "$@"
 }
 
 # prepared: with RIG_PREPARE=1 (scripts/test_hil.sh, on the host) the test ends here with what it
