@@ -377,6 +377,11 @@ PlayResult play_can(const config::LegatoConfig& cfg, const sim::Scenario& scenar
     ++r.samples;
   }
 
+  // Played: what follows (the streams' last frames, writing the truth) runs at normal priority.
+  // At the SCHED_FIFO the player runs at (above legato's) it kept legato off its last sample for
+  // as long as the truth file took to write (0.26-0.5 s in the HIL VM).
+  const sched_param normal{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
   join_publisher();  // the last frames arrive up to the camera's latency after the last sample,
                      // the last line at the end of its beams
 
