@@ -45,8 +45,9 @@ demo: setup build-release
 
 # The HIL VM (qemu runs one vCPU; scripts/test_hil.sh) starts as soon as the release build is
 # done and runs beside all the rest: the release tests, lint, the asan and aarch64 builds and
-# tests, the fuzzer. Under TCG the guest's clock counts instructions (run_in_vm.sh --icount), so
-# the load on the host slows the VM down without making it late. Its output is shown at the end;
+# tests, the fuzzer. Under TCG the guest's clock counts instructions while it runs (run_in_vm.sh
+# --icount), so the load on the host slows the VM down; it can make only the guest's wake-ups
+# from idle late (hil_tests/vm/README.md, "Guest time"). Its output is shown at the end;
 # when a step beside it fails, the VM is stopped.
 test: setup build-release
 	@hil_log=build/release/hil.log; \

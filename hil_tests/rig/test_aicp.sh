@@ -59,7 +59,7 @@ fi
 prepare_play 1 "$camera_on" "${play_args[@]}" "${camera_spec[@]}"
 prepared
 require_vcan
-# The streams on the guest's tmpfs (the work folder is on the 9p share).
+# The streams on the guest's tmpfs, not on the 9p share (rig_lib.sh, RIG_STAGE).
 LSTREAM="$(mktemp -d /tmp/legato_lidar_stream.XXXXXX)"
 CSTREAM="$(mktemp -d /tmp/legato_camera_stream.XXXXXX)"
 NS=lgt_aicp

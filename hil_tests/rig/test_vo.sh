@@ -45,7 +45,7 @@ play_args=(--scenario exp1 --config "$WORK/config.yaml" --duration "$SECONDS_TO_
 prepare_play 0 1 "${play_args[@]}"
 prepared
 require_vcan
-# The stream on the guest's tmpfs (the work folder is on the 9p share).
+# The stream on the guest's tmpfs, not on the 9p share (rig_lib.sh, RIG_STAGE).
 STREAM="$(mktemp -d /tmp/legato_vo_stream.XXXXXX)"
 NS=lgt_vo
 vo_cleanup() {

@@ -16,11 +16,14 @@
 #   --run-dir RDIR       where the run's state and log go, inside DIR (default DIR/hil_vm)
 #   --log FILE           console log (default RDIR/console-<kernel>.log)
 #   --accel auto|kvm|tcg auto: KVM when /dev/kvm is a hardware KVM, else TCG (default; env HIL_VM_ACCEL)
-#   --icount SPEC|off    under TCG, qemu's -icount SPEC (default shift=1,sleep=off; env
-#                        HIL_VM_ICOUNT): guest time follows the instructions it executes (2 ns
-#                        each, a 500 MIPS CPU) and skips its idle waits, so the host's load slows
-#                        the run down but never makes the guest late. "off": guest time is the
-#                        host's, and a loaded host starves the guest's real-time threads.
+#   --icount SPEC|off    under TCG, qemu's -icount SPEC (default shift=1,sleep=on; env
+#                        HIL_VM_ICOUNT): while the guest runs, its time follows the instructions
+#                        it executes (2 ns each, a 500 MIPS CPU), so a slow or loaded host never
+#                        makes its code late; while it idles, the host's time passes (sleep=on).
+#                        sleep=off skips the idle waits instead, but then the guest's clock races
+#                        ahead whenever it waits on the host (9p): see hil_tests/vm/README.md.
+#                        "off": guest time is the host's, and a loaded host starves the guest's
+#                        real-time threads.
 #   --mem MB             guest memory (default 512)
 #   --ncan N             number of vcan interfaces (default 5)
 #   --image vmlinux|bzimage  boot the uncompressed ELF (default, if extracted) or the bzImage
@@ -38,7 +41,7 @@ die() { echo "run_in_vm.sh: error: $*" >&2; exit 125; }
 usage() { sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "$0" >&2; exit 125; }
 
 KERNEL=generic SHARE="" RUNDIR="" TIMEOUT=1800 LOG="" ACCEL="${HIL_VM_ACCEL:-auto}" MEM=512 NCAN=5
-IMAGE=vmlinux APPEND="" VERBOSE=0 DEBUG=0 ICOUNT="${HIL_VM_ICOUNT:-shift=1,sleep=off}"
+IMAGE=vmlinux APPEND="" VERBOSE=0 DEBUG=0 ICOUNT="${HIL_VM_ICOUNT:-shift=1,sleep=on}"
 ENVS=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -67,7 +70,7 @@ case "$ACCEL" in auto|kvm|tcg) ;; *) die "--accel must be auto, kvm or tcg" ;; e
 case "$IMAGE" in vmlinux|bzimage) ;; *) die "--image must be vmlinux or bzimage" ;; esac
 [[ "$TIMEOUT" =~ ^[0-9]+$ ]] && [ "$TIMEOUT" -gt 0 ] || die "--timeout must be a positive number of seconds"
 [[ "$MEM" =~ ^[0-9]+$ ]] || die "--mem must be a number of MiB"
-[[ "$ICOUNT" =~ ^[a-z0-9=,]+$ ]] || die "--icount must be a qemu -icount spec (e.g. shift=1,sleep=off) or off"
+[[ "$ICOUNT" =~ ^[a-z0-9=,]+$ ]] || die "--icount must be a qemu -icount spec (e.g. shift=1,sleep=on) or off"
 [[ "$NCAN" =~ ^[0-9]+$ ]] || die "--ncan must be a number"
 for e in "${ENVS[@]}"; do [[ "$e" =~ ^[A-Za-z_][A-Za-z0-9_]*= ]] || die "--env expects NAME=VALUE, not '$e'"; done
 
@@ -128,7 +131,7 @@ if [ "$ACCEL" = kvm ]; then ACCEL_ARGS=(-accel kvm -cpu host); else ACCEL_ARGS=(
 # Under TCG the guest's clock is the host's by default: when the host is loaded (a shared CI
 # machine), qemu's thread is descheduled for tens of ms and the guest's 1 kHz threads see it as
 # their own lateness (CI: the player up to 52 ms late, IMU outages of seconds). With -icount
-# the guest's clock is its instruction count, as on a CPU of fixed speed.
+# the guest's clock is its instruction count while it runs, as on a CPU of fixed speed.
 if [ "$ACCEL" = tcg ] && [ "$ICOUNT" != off ]; then ACCEL_ARGS+=(-icount "$ICOUNT"); fi
 # passthrough keeps ownership and modes as the guest sets them but needs root; a normal user
 # gets "none" (the guest then reads only what that user may read, and files it creates are
@@ -159,10 +162,14 @@ stop_vm() {
   [ -n "$pid" ] && kill "$pid" 2>/dev/null || true
 }
 trap 'stop_vm; echo "run_in_vm.sh: interrupted; qemu stopped" >&2; exit 130' INT TERM HUP
+# As root, qemu runs at nice -10 (env HIL_VM_NICE): beside make test's builds its threads then
+# wake on time, which is what the guest's idle waits (sleep=on) and its 9p requests wait for.
+NICE=()
+if [ "$(id -u)" -eq 0 ]; then NICE=(nice -n "${HIL_VM_NICE:--10}"); fi
 t0=$(date +%s.%N)
 # Serial output: CRLF to LF, and SeaBIOS's terminal reset/clear sequences dropped (they would
 # reset the caller's terminal); the same text goes to stdout and the log.
-{ st=0; timeout --kill-after=10 "$TIMEOUT" "${QEMU[@]}" </dev/null 2>&1 || st=$?; echo "$st" >"$STATUSFILE"; } \
+{ st=0; timeout --kill-after=10 "$TIMEOUT" "${NICE[@]}" "${QEMU[@]}" </dev/null 2>&1 || st=$?; echo "$st" >"$STATUSFILE"; } \
   | sed -u -e 's/\r$//' -e 's/\x1bc//g' -e 's/\x1b\[[0-9;?]*[A-Za-z]//g' | tee "$LOG" &
 wait $! || true
 trap - INT TERM HUP
