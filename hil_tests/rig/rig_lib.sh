@@ -140,9 +140,9 @@ RIG_CACHE="${RIG_CACHE:-$(cd "$BIN/.." && pwd)/hil_rig_cache}"
 # Staged (RIG_STAGE, set in the VM by hil_tests/rig/staged.sh): the programs and RIG_CACHE are
 # copies on the guest's tmpfs, and WORK lives there too (staged.sh copies it back to the share
 # after the tests). In the VM the checkout is a 9p share whose every read and write waits on the
-# host, which on a loaded host takes long: a player loading its run over 9p while legato waits
-# for its first IMU sample (5 s), or legato's log writer falling behind. Not when preparing on
-# the host (RIG_PREPARE), whose files the VM reads afterwards.
+# host, which on a loaded host can take seconds: long enough for a player loading its run over
+# 9p to outlast legato's 5 s wait for its first IMU sample (hil_tests/vm/README.md, "Guest
+# time"). Not when preparing on the host (RIG_PREPARE), whose files the VM reads afterwards.
 if [ -n "${RIG_STAGE:-}" ] && [ "${RIG_PREPARE:-0}" != 1 ]; then
   BIN="$RIG_STAGE/bin"
   RIG_CACHE="$RIG_STAGE/hil_rig_cache"
