@@ -37,10 +37,16 @@ expiries=$(sed -n 's/.* \([0-9]*\) watchdog expiries.*/\1/p' "$out")
 ticks=$(sed -n 's/^legato: \([0-9]*\) ticks.*/\1/p' "$out")
 [ "$ticks" = $((SECONDS_TO_PLAY * RATE - gap)) ] || fail "legato ticked $ticks times"
 
-# Leg bus lf silent for 1 s: that leg out of leg odometry for a second of ticks.
+# Leg bus lf silent for 1 s: that leg out of leg odometry for a second of ticks. A leg is stale
+# by the age of its last frame at the IMU frame's arrival (SampleAssembly): samples the player
+# sent late, in a burst, arrive within that age and count as fresh. So the count may fall short
+# by the samples of the player's worst lateness (its "max ... ms"; a loaded host under -icount
+# sleep=on), besides 1 % for the age threshold.
+late_ms=$(sed -n 's/.*late ticks (max \([0-9.]*\) ms).*/\1/p' "$WORK/play.out")
+late_samples=$(awk -v ms="${late_ms:-0}" -v r="$RATE" 'BEGIN { n = ms / 1000 * r; printf "%d", n == int(n) ? n : int(n) + 1 }')
 read -r lf rf lh rh < <(sed -n 's/^assembly: .* leg_stale \([0-9 ]*\)$/\1/p' "$out")
-note "ticks with each leg stale: LF $lf RF $rf LH $lh RH $rh"
-[ "$lf" -ge $((RATE * 99 / 100)) ] || fail "LF stale for only $lf ticks in a 1 s silence"
+note "ticks with each leg stale: LF $lf RF $rf LH $lh RH $rh (the player up to ${late_ms:-?} ms late: $late_samples samples)"
+[ "$lf" -ge $((RATE * 99 / 100 - late_samples)) ] || fail "LF stale for only $lf ticks in a 1 s silence"
 
 # Garbage: refused by the kernel's filters or by the decoders, counted.
 refused=$(( $(summary_get "$out" imu_frames_refused) + $(summary_get "$out" joint_frames_refused) ))
@@ -49,7 +55,7 @@ refused=$(( $(summary_get "$out" imu_frames_refused) + $(summary_get "$out" join
 # Error-passive on rf, bus-off on rh: seen, counted, recovered.
 grep -q "^bus rf (vcan2): state active .* error_passive 1 " "$out" || fail "rf: error-passive not seen or not recovered"
 grep -q "^bus rh (vcan4): state active .* bus_off 1 restarts [1-9]" "$out" || fail "rh: bus-off not seen or not recovered"
-[ "$rh" -ge $((RATE * 14 / 10)) ] || fail "RH (bus-off 1.5 s) stale for only $rh ticks"
+[ "$rh" -ge $((RATE * 14 / 10 - late_samples)) ] || fail "RH (bus-off 1.5 s) stale for only $rh ticks"
 
 # What the controller saw: every fault flagged at some point, and none at the end.
 col() { awk -F, -v c="$1" 'NR > 1 { print $c }' "$WORK/reader.csv"; }
