@@ -47,17 +47,23 @@ demo: setup build-release
 # done and runs beside all the rest: the release tests, lint, the asan and aarch64 builds and
 # tests, the fuzzer. Under TCG the guest's clock counts instructions while it runs (run_in_vm.sh
 # --icount), so the load on the host slows the VM down; it can make only the guest's wake-ups
-# from idle late (hil_tests/vm/README.md, "Guest time"). Its output is shown at the end;
-# when a step beside it fails, the VM is stopped.
+# from idle late (hil_tests/vm/README.md, "Guest time"). Its output is shown at the end, then
+# the wall time of each step and of the HIL's two VMs; when a step beside it fails, the VM is
+# stopped.
 test: setup build-release
 	@hil_log=build/release/hil.log; \
 	setsid bash scripts/test_hil.sh >$$hil_log 2>&1 & hil_pid=$$!; \
 	trap 'kill -TERM -'$$hil_pid' 2>/dev/null' INT TERM; \
-	rest=0; $(MAKE) --no-print-directory test-release lint test-asan test-aarch64 test-fuzz \
-	  || rest=$$?; \
+	rest=0; times=""; \
+	for step in test-release lint test-asan test-aarch64 test-fuzz; do \
+	  t0=$$(date +%s); $(MAKE) --no-print-directory $$step || { rest=$$?; break; }; \
+	  times="$$times $$step $$(( $$(date +%s) - t0 )) s,"; \
+	done; \
 	if [ $$rest != 0 ]; then kill -TERM -$$hil_pid 2>/dev/null || true; fi; \
 	hil=0; wait $$hil_pid || hil=$$?; \
 	echo "--- HIL, generic and PREEMPT_RT kernels (ran beside the other steps) ---"; cat $$hil_log; \
+	echo "make test: wall time of each step after the release build:$${times%,};" \
+	  "the HIL beside them: $$(grep -o '[a-z]* kernel: [0-9]* s wall' $$hil_log | paste -sd, - | sed 's/,/, /g')"; \
 	[ $$rest = 0 ] || { echo "make test: a step failed (above); the HIL VM was stopped" >&2; exit 1; }; \
 	[ $$hil = 0 ] || { echo "make test: the HIL tests failed" >&2; exit 1; }
 	@echo "make test: release, lint, asan, aarch64, fuzz, hil + net (generic + PREEMPT_RT kernels) all passed"

@@ -29,10 +29,13 @@ for job in $(jobs -p); do wait "$job" || prep_failed=1; done
 [ $prep_failed = 0 ] || { echo "test_hil.sh: preparing the rig tests on the host failed" >&2; exit 1; }
 # In the VM, hil_tests/rig/staged.sh copies the rig's programs and hil_rig_cache onto the guest's
 # tmpfs and the rig tests work there, off the 9p share (hil_tests/vm/README.md, "Guest time").
+echo "test_hil.sh: rig prepared on the host: ${SECONDS} s wall"
 for k in $kernels; do
   if [ "$k" = rt ]; then ex="$rt_exclude"; else ex='^$'; fi
+  t0=$SECONDS
   hil_tests/vm/run_in_vm.sh --kernel "$k" --share "$PWD" --mem 1024 \
     --run-dir "$PWD/build/release/hil_vm" --timeout 2400 -- \
     bash hil_tests/rig/staged.sh build/release \
     ctest --test-dir build/release -L 'hil|net' -E "$ex" --output-on-failure --no-tests=error
+  echo "test_hil.sh: $k kernel: $((SECONDS - t0)) s wall (boot, staging and tests)"
 done
