@@ -18,6 +18,11 @@ void read_imu_noise(const MapReader& m, ImuNoiseParams& p) {
       m.number_or("accel_bias_random_walk", p.accel_bias_random_walk, Bound::kNonNegative);
   p.position_random_walk =
       m.number_or("position_random_walk", p.position_random_walk, Bound::kNonNegative);
+  p.lo_bias_random_walk_horizontal = m.number_or(
+      "lo_bias_random_walk_horizontal", p.lo_bias_random_walk_horizontal, Bound::kNonNegative);
+  p.lo_bias_random_walk_vertical = m.number_or("lo_bias_random_walk_vertical",
+                                               p.lo_bias_random_walk_vertical, Bound::kNonNegative);
+  p.lo_bias_window_s = m.number_or("lo_bias_window_s", p.lo_bias_window_s, Bound::kPositive);
 }
 
 void read_init(const MapReader& m, InitParams& p) {
@@ -136,10 +141,12 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
     }
   }
 
-  read_imu_noise(m.optional_map("imu_noise", {"gyro_noise_density", "accel_noise_density",
-                                              "gyro_bias_random_walk", "accel_bias_random_walk",
-                                              "position_random_walk"}),
-                 p.imu);
+  read_imu_noise(
+      m.optional_map("imu_noise", {"gyro_noise_density", "accel_noise_density",
+                                   "gyro_bias_random_walk", "accel_bias_random_walk",
+                                   "position_random_walk", "lo_bias_random_walk_horizontal",
+                                   "lo_bias_random_walk_vertical", "lo_bias_window_s"}),
+      p.imu);
   {
     const MapReader lim = m.optional_map("imu_limits", {"max_angular_rate", "max_specific_force"});
     p.imu_limits.max_angular_rate =

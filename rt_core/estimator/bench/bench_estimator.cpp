@@ -178,21 +178,22 @@ PropagationInput propagation_input() {
 }
 
 using PropagateFn = void (*)(Covariance&, const NominalState&, const ImuStepInput&, const Vec3&,
-                             const ImuNoiseParams&, bool);
+                             const ImuNoiseParams&, bool, bool);
 
 void run_propagation(benchmark::State& state, PropagateFn propagate) {
   PropagationInput in = propagation_input();
   const Covariance P0 = in.P;
-  const ImuNoiseParams noise;
+  ImuNoiseParams noise;
+  noise.lo_bias_random_walk_vertical = 5e-3;
   const Vec3 g(0, 0, -9.80665);
   for (auto _ : state) {
     in.P = P0;
-    propagate(in.P, in.x, in.u, g, noise, true);
+    propagate(in.P, in.x, in.u, g, noise, true, true);
     benchmark::DoNotOptimize(in.P.data());
   }
 }
 
-// Baseline: a plain dense 15x15 Phi P Phi^T + Q.
+// Baseline: a plain dense 18x18 Phi P Phi^T + Q.
 void BM_DenseCovariancePropagation(benchmark::State& state) {
   run_propagation(state, &propagate_covariance_dense);
 }

@@ -16,6 +16,7 @@ NominalState interpolate(const NominalState& x0, const NominalState& x1, double 
   x.orientation = x0.orientation.slerp(a, x1.orientation).normalized();
   x.accel_bias = x0.accel_bias + a * (x1.accel_bias - x0.accel_bias);
   x.gyro_bias = x0.gyro_bias + a * (x1.gyro_bias - x0.gyro_bias);
+  x.lo_bias = x0.lo_bias + a * (x1.lo_bias - x0.lo_bias);
   return x;
 }
 

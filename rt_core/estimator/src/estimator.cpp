@@ -12,6 +12,11 @@ namespace {
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
+/// P(:, block) * A for a 3-column block of P.
+Eigen::Matrix<double, kStateDim, 3> P_columns_times(const Covariance& P, int block, const Mat3& A) {
+  return P.middleCols<3>(block) * A;
+}
+
 Covariance initial_covariance(const InitParams& p) {
   Eigen::Matrix<double, kStateDim, 1> d;
   d.segment<3>(kPos).setConstant(p.sigma_position * p.sigma_position);
@@ -20,6 +25,7 @@ Covariance initial_covariance(const InitParams& p) {
       p.sigma_roll_pitch * p.sigma_roll_pitch, p.sigma_yaw * p.sigma_yaw;
   d.segment<3>(kAccBias).setConstant(p.sigma_accel_bias * p.sigma_accel_bias);
   d.segment<3>(kGyroBias).setConstant(p.sigma_gyro_bias * p.sigma_gyro_bias);
+  d.segment<3>(kLoBias).setZero();  // b_lo starts at 0, known (state.hpp)
   return d.asDiagonal();
 }
 
@@ -84,7 +90,10 @@ void Estimator::integrate(FilterState& s, const Vec3& gyro0, const Vec3& accel0,
   u.angular_rate = 0.5 * (gyro0 + gyro1) - s.x.gyro_bias;
   u.specific_force = 0.5 * (accel0 + accel1) - s.x.accel_bias;
   const bool estimate_biases = params_.bias_mode == BiasMode::kEstimate;
-  propagate_covariance(s.P, s.x, u, gravity_world_, params_.imu, estimate_biases);
+  const bool drive_lo_bias =
+      s.last_correction_ns != FilterState::kNoCorrection &&
+      seconds_between(s.last_correction_ns, s.time_ns) <= params_.imu.lo_bias_window_s;
+  propagate_covariance(s.P, s.x, u, gravity_world_, params_.imu, estimate_biases, drive_lo_bias);
   propagate_nominal(s.x, u, gravity_world_);
   s.angular_velocity = gyro1 - s.x.gyro_bias;
 }
@@ -103,9 +112,20 @@ UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& 
   // A body velocity says nothing about yaw: the world vertical, seen from the body, is the axis
   // the update must not rotate about.
   const Vec3 vertical_in_body = s.x.orientation.conjugate() * Vec3::UnitZ();
-  const UpdateReport rep = update_selected_block<3>(
-      s.x, s.P, Vec3(v_meas - s.x.velocity), R, kVel, params_.gating.chi2_3dof,
-      params_.bias_mode == BiasMode::kHold, force, &vertical_in_body);
+  // h(x) = v + R^T b_lo: leg odometry measures the base velocity plus its own slow bias (world
+  // frame). H = [0, I, [R^T b_lo]x, 0, 0, R^T] (R = R_hat Exp(dtheta)), so L = P H^T and
+  // S = H L + R from three column blocks of P.
+  const Mat3 R_wi = s.x.orientation.toRotationMatrix();
+  const Vec3 bias_in_body = R_wi.transpose() * s.x.lo_bias;
+  const Mat3 H_att = skew(bias_in_body);
+  const Eigen::Matrix<double, kStateDim, 3> L = P_columns_times(s.P, kVel, Mat3::Identity()) +
+                                                P_columns_times(s.P, kAtt, H_att.transpose()) +
+                                                P_columns_times(s.P, kLoBias, R_wi);
+  const Mat3 S = L.middleRows<3>(kVel) + H_att * L.middleRows<3>(kAtt) +
+                 R_wi.transpose() * L.middleRows<3>(kLoBias) + R;
+  const UpdateReport rep = update_from_cross_covariance<3>(
+      s.x, s.P, Vec3(v_meas - s.x.velocity - bias_in_body), L, Mat3(0.5 * (S + S.transpose())),
+      params_.gating.chi2_3dof, params_.bias_mode == BiasMode::kHold, force, &vertical_in_body);
   switch (rep.outcome) {
     case UpdateOutcome::kApplied:
       if (count) ++counters_.lo_updates;
@@ -145,6 +165,7 @@ void Estimator::apply_corrections(std::int64_t seq, FilterState& s) {
       }
       rep = apply_visual_odometry(s, sc.c, start, mount, params_);
     }
+    if (rep.outcome == UpdateOutcome::kApplied) s.last_correction_ns = s.time_ns;
     if (!sc.evaluated) {
       sc.evaluated = true;
       if (rep.outcome == UpdateOutcome::kApplied) {

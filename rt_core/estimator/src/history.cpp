@@ -11,11 +11,13 @@ void store_posterior(const FilterState& s, HistoryEntry& e) {
     e.x[3 + i] = x.velocity[ii];
     e.x[10 + i] = x.accel_bias[ii];
     e.x[13 + i] = x.gyro_bias[ii];
+    e.x[16 + i] = x.lo_bias[ii];
   }
   e.x[6] = x.orientation.x();
   e.x[7] = x.orientation.y();
   e.x[8] = x.orientation.z();
   e.x[9] = x.orientation.w();
+  e.last_correction_ns = s.last_correction_ns;
   std::size_t k = 0;
   for (int r = 0; r < kStateDim; ++r)
     for (int c = r; c < kStateDim; ++c) e.P[k++] = s.P(r, c);
@@ -30,8 +32,10 @@ void load_posterior(const HistoryEntry& e, FilterState& s) {
     x.velocity[ii] = e.x[3 + i];
     x.accel_bias[ii] = e.x[10 + i];
     x.gyro_bias[ii] = e.x[13 + i];
+    x.lo_bias[ii] = e.x[16 + i];
   }
   x.orientation = Quat(e.x[9], e.x[6], e.x[7], e.x[8]);
+  s.last_correction_ns = e.last_correction_ns;
   std::size_t k = 0;
   for (int r = 0; r < kStateDim; ++r)
     for (int c = r; c < kStateDim; ++c) {

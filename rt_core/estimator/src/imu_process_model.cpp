@@ -3,12 +3,13 @@
 namespace legato {
 namespace {
 
-/// Non-identity 3x3 blocks of Phi (block rows/columns: p, v, theta, b_a, b_w):
-///   Phi = [ I  Fpv  Fpt   0    0  ]
-///         [ 0  Fvv  Fvt  -dtI  Fvg ]
-///         [ 0   0   Ftt   0  -dtI ]
-///         [ 0   0    0    I    0  ]
-///         [ 0   0    0    0    I  ]
+/// Non-identity 3x3 blocks of Phi (block rows/columns: p, v, theta, b_a, b_w, b_lo):
+///   Phi = [ I  Fpv  Fpt   0    0    0 ]
+///         [ 0  Fvv  Fvt  -dtI  Fvg  0 ]
+///         [ 0   0   Ftt   0  -dtI   0 ]
+///         [ 0   0    0    I    0    0 ]
+///         [ 0   0    0    0    I    0 ]
+///         [ 0   0    0    0    0    I ]   (b_lo: a random walk, unrelated to the IMU's motion)
 struct TransitionBlocks {
   Mat3 Fpv, Fpt, Fvv, Fvt, Fvg, Ftt;
   double dt;
@@ -30,7 +31,7 @@ TransitionBlocks transition_blocks(const NominalState& x, const ImuStepInput& u,
 
 /// Half of the discrete process noise, diagonal: (dt/2) * G Qc G^T.
 Eigen::Matrix<double, kStateDim, 1> half_process_noise(double dt, const ImuNoiseParams& n,
-                                                       bool estimate_biases) {
+                                                       bool estimate_biases, bool drive_lo_bias) {
   Eigen::Matrix<double, kStateDim, 1> q = Eigen::Matrix<double, kStateDim, 1>::Zero();
   const double h = 0.5 * dt;
   q.segment<3>(kPos).setConstant(h * n.position_random_walk * n.position_random_walk);
@@ -39,6 +40,10 @@ Eigen::Matrix<double, kStateDim, 1> half_process_noise(double dt, const ImuNoise
   if (estimate_biases) {
     q.segment<3>(kAccBias).setConstant(h * n.accel_bias_random_walk * n.accel_bias_random_walk);
     q.segment<3>(kGyroBias).setConstant(h * n.gyro_bias_random_walk * n.gyro_bias_random_walk);
+  }
+  if (drive_lo_bias) {
+    const double lo_h = n.lo_bias_random_walk_horizontal, lo_v = n.lo_bias_random_walk_vertical;
+    q.segment<3>(kLoBias) << h * lo_h * lo_h, h * lo_h * lo_h, h * lo_v * lo_v;
   }
   return q;
 }
@@ -57,9 +62,10 @@ void propagate_nominal(NominalState& x, const ImuStepInput& u, const Vec3& g_w) 
 }
 
 void propagate_covariance(Covariance& P, const NominalState& x, const ImuStepInput& u,
-                          const Vec3& g_w, const ImuNoiseParams& noise, bool estimate_biases) {
+                          const Vec3& g_w, const ImuNoiseParams& noise, bool estimate_biases,
+                          bool drive_lo_bias) {
   const TransitionBlocks b = transition_blocks(x, u, g_w);
-  const auto qh = half_process_noise(u.dt, noise, estimate_biases);
+  const auto qh = half_process_noise(u.dt, noise, estimate_biases, drive_lo_bias);
   Covariance Pp = P;
   Pp.diagonal() += qh;
   const double dt = b.dt;
@@ -71,12 +77,12 @@ void propagate_covariance(Covariance& P, const NominalState& x, const ImuStepInp
   M.middleRows<3>(kVel) = b.Fvv * Pp.middleRows<3>(kVel) + b.Fvt * Pp.middleRows<3>(kAtt) -
                           dt * Pp.middleRows<3>(kAccBias) + b.Fvg * Pp.middleRows<3>(kGyroBias);
   M.middleRows<3>(kAtt) = b.Ftt * Pp.middleRows<3>(kAtt) - dt * Pp.middleRows<3>(kGyroBias);
-  M.middleRows<6>(kAccBias) = Pp.middleRows<6>(kAccBias);
+  M.middleRows<9>(kAccBias) = Pp.middleRows<9>(kAccBias);
 
   // P = M * Phi^T. P is symmetric, so only the block-upper triangle (block row i <= block
   // column j) is computed; the lower triangle is mirrored below.
   auto Mb = [&M](int i, int k) { return M.block<3, 3>(i, k); };
-  for (int i = kPos; i <= kGyroBias; i += 3) {
+  for (int i = kPos; i <= kLoBias; i += 3) {
     if (i <= kPos)
       P.block<3, 3>(i, kPos) =
           Mb(i, kPos) + Mb(i, kVel) * b.Fpv.transpose() + Mb(i, kAtt) * b.Fpt.transpose();
@@ -85,7 +91,8 @@ void propagate_covariance(Covariance& P, const NominalState& x, const ImuStepInp
                                dt * Mb(i, kAccBias) + Mb(i, kGyroBias) * b.Fvg.transpose();
     if (i <= kAtt) P.block<3, 3>(i, kAtt) = Mb(i, kAtt) * b.Ftt.transpose() - dt * Mb(i, kGyroBias);
     if (i <= kAccBias) P.block<3, 3>(i, kAccBias) = Mb(i, kAccBias);
-    P.block<3, 3>(i, kGyroBias) = Mb(i, kGyroBias);
+    if (i <= kGyroBias) P.block<3, 3>(i, kGyroBias) = Mb(i, kGyroBias);
+    P.block<3, 3>(i, kLoBias) = Mb(i, kLoBias);
   }
   P.diagonal() += qh;
   // Keep P exactly symmetric (round-off would otherwise accumulate over millions of ticks).
@@ -107,10 +114,11 @@ Covariance error_transition(const NominalState& x, const ImuStepInput& u, const 
 }
 
 void propagate_covariance_dense(Covariance& P, const NominalState& x, const ImuStepInput& u,
-                                const Vec3& g_w, const ImuNoiseParams& noise,
-                                bool estimate_biases) {
+                                const Vec3& g_w, const ImuNoiseParams& noise, bool estimate_biases,
+                                bool drive_lo_bias) {
   const Covariance F = error_transition(x, u, g_w);
-  const Covariance Qh = half_process_noise(u.dt, noise, estimate_biases).asDiagonal();
+  const Covariance Qh =
+      half_process_noise(u.dt, noise, estimate_biases, drive_lo_bias).asDiagonal();
   P = F * (P + Qh) * F.transpose() + Qh;
 }
 

@@ -60,7 +60,8 @@ TEST(Consistency, AverageNeesInsideChiSquaredBounds) {
     const sim::SimSample& s0 = simulator.step();
     Eigen::Matrix<double, kStateDim, 1> sig;
     sig << Vec3::Constant(0.01), Vec3::Constant(0.02), Vec3(0.005, 0.005, 0.002),
-        Vec3::Constant(s.imu.accel_turn_on_bias), Vec3::Constant(s.imu.gyro_turn_on_bias);
+        Vec3::Constant(s.imu.accel_turn_on_bias), Vec3::Constant(s.imu.gyro_turn_on_bias),
+        Vec3::Zero();  // leg odometry's bias: none in this simulation, and not estimated
     std::mt19937_64 rng(77 + static_cast<std::uint64_t>(run));
     std::normal_distribution<double> n(0.0, 1.0);
     ErrorVec dx0;

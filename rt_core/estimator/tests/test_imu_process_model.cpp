@@ -19,6 +19,7 @@ NominalState random_state(std::mt19937_64& rng) {
   x.orientation = quat_exp(Vec3(n(rng), n(rng), n(rng)));
   x.accel_bias = Vec3(n(rng), n(rng), n(rng)) * 0.05;
   x.gyro_bias = Vec3(n(rng), n(rng), n(rng)) * 0.01;
+  x.lo_bias = Vec3(n(rng), n(rng), n(rng)) * 0.005;
   return x;
 }
 
@@ -44,14 +45,18 @@ const Vec3 kG(0, 0, -9.80665);
 TEST(ImuProcessModel, BlockSparsePropagationEqualsDense) {
   std::mt19937_64 rng(1);
   ImuNoiseParams noise;
+  noise.position_random_walk = 0.01;
+  noise.lo_bias_random_walk_horizontal = 5e-4;  // leg odometry's bias block takes part too
+  noise.lo_bias_random_walk_vertical = 2e-3;
   for (bool estimate : {true, false}) {
     for (int trial = 0; trial < 20; ++trial) {
       const NominalState x = random_state(rng);
       const ImuStepInput u = random_input(rng, 0.001 * (1 + trial % 3));
       Covariance P1 = random_spd(rng);
       Covariance P2 = P1;
-      propagate_covariance(P1, x, u, kG, noise, estimate);
-      propagate_covariance_dense(P2, x, u, kG, noise, estimate);
+      const bool drive_lo_bias = trial % 2 == 0;
+      propagate_covariance(P1, x, u, kG, noise, estimate, drive_lo_bias);
+      propagate_covariance_dense(P2, x, u, kG, noise, estimate, drive_lo_bias);
       EXPECT_LT((P1 - P2).cwiseAbs().maxCoeff(), 1e-14) << "trial " << trial;
       EXPECT_EQ((P1 - P1.transpose()).cwiseAbs().maxCoeff(), 0.0);
     }
@@ -67,6 +72,7 @@ ErrorVec state_difference(const NominalState& a, const NominalState& b) {
   d.segment<3>(kAtt) = quat_log(b.orientation.conjugate() * a.orientation);
   d.segment<3>(kAccBias) = a.accel_bias - b.accel_bias;
   d.segment<3>(kGyroBias) = a.gyro_bias - b.gyro_bias;
+  d.segment<3>(kLoBias) = a.lo_bias - b.lo_bias;
   return d;
 }
 
@@ -124,7 +130,9 @@ TEST(ImuProcessModel, ProcessNoiseGrowsVelocityVarianceAsRandomWalk) {
   ImuStepInput u;
   u.specific_force = Vec3(0, 0, 9.80665);
   u.dt = 0.001;
-  for (int k = 0; k < 1000; ++k) propagate_covariance(P, x, u, kG, noise, true);
+  noise.lo_bias_random_walk_horizontal = 1e-3;
+  noise.lo_bias_random_walk_vertical = 5e-3;
+  for (int k = 0; k < 1000; ++k) propagate_covariance(P, x, u, kG, noise, true, true);
   EXPECT_NEAR(P(kAtt, kAtt), noise.gyro_noise_density * noise.gyro_noise_density, 1e-12);
   // Tilt errors feed the horizontal velocity through g; the vertical axis sees the accel noise and
   // the integrated accel bias random walk: sigma_a^2 T + sigma_ba^2 T^3 / 3.
@@ -132,10 +140,15 @@ TEST(ImuProcessModel, ProcessNoiseGrowsVelocityVarianceAsRandomWalk) {
                              noise.accel_bias_random_walk * noise.accel_bias_random_walk / 3.0;
   EXPECT_NEAR(P(kVel + 2, kVel + 2) / expected_vz, 1.0, 1e-6);
   EXPECT_GT(P(kAccBias, kAccBias), 0.0);
+  // Leg odometry's bias is a plain random walk: var = rw^2 T, across and along gravity.
+  EXPECT_NEAR(P(kLoBias, kLoBias), 1e-6, 1e-15);
+  EXPECT_NEAR(P(kLoBias + 2, kLoBias + 2), 25e-6, 1e-15);
+  EXPECT_EQ(P(kLoBias + 2, kVel + 2), 0.0);  // unrelated to the IMU's motion
   Covariance Ph = Covariance::Zero();
-  for (int k = 0; k < 1000; ++k) propagate_covariance(Ph, x, u, kG, noise, false);
+  for (int k = 0; k < 1000; ++k) propagate_covariance(Ph, x, u, kG, noise, false, false);
   EXPECT_EQ(Ph(kAccBias, kAccBias), 0.0);
   EXPECT_EQ(Ph(kGyroBias, kGyroBias), 0.0);
+  EXPECT_EQ(Ph(kLoBias + 2, kLoBias + 2), 0.0);  // not driven without corrections
 }
 
 }  // namespace

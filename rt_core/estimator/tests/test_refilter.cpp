@@ -65,9 +65,10 @@ double max_relative_difference(const FilterState& a, const FilterState& b) {
   };
   double worst = 0.0;
   for (int i = 0; i < 3; ++i) {
-    worst = std::max(
-        {worst, rel(a.x.position[i], b.x.position[i]), rel(a.x.velocity[i], b.x.velocity[i]),
-         rel(a.x.accel_bias[i], b.x.accel_bias[i]), rel(a.x.gyro_bias[i], b.x.gyro_bias[i])});
+    worst =
+        std::max({worst, rel(a.x.position[i], b.x.position[i]),
+                  rel(a.x.velocity[i], b.x.velocity[i]), rel(a.x.accel_bias[i], b.x.accel_bias[i]),
+                  rel(a.x.gyro_bias[i], b.x.gyro_bias[i]), rel(a.x.lo_bias[i], b.x.lo_bias[i])});
   }
   for (int i = 0; i < 4; ++i)
     worst = std::max(worst, rel(a.x.orientation.coeffs()[i], b.x.orientation.coeffs()[i]));
@@ -303,6 +304,7 @@ TEST(Refilter, AicpGatedInARowForcesTheNext) {
     EstimatorParams p = params(8);
     ASSERT_EQ(p.corrections.max_consecutive_aicp_gated, 1);
     p.corrections.max_consecutive_aicp_gated = limit;
+    p.imu.position_random_walk = 0.01;  // a filter a few centimetres unsure of its position
     Estimator est(test::hyq().robot, p);
     Vec3 before = Vec3::Zero();
     for (std::size_t k = 0; k < s.size(); ++k) {

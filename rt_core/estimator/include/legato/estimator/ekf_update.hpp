@@ -17,7 +17,7 @@ struct UpdateReport {
 };
 
 /// Injects an error-state estimate into the nominal state and applies the reset Jacobian
-/// G = blockdiag(I, I, I - [dtheta/2]x, I, I) to the covariance, P <- G P G^T.
+/// G = blockdiag(I, I, I - [dtheta/2]x, I, I, I) to the covariance, P <- G P G^T.
 inline void inject_error(NominalState& x, Covariance& P, const ErrorVec& dx) {
   x.position += dx.segment<3>(kPos);
   x.velocity += dx.segment<3>(kVel);
@@ -25,30 +25,31 @@ inline void inject_error(NominalState& x, Covariance& P, const ErrorVec& dx) {
   x.orientation = (x.orientation * quat_exp(dtheta)).normalized();
   x.accel_bias += dx.segment<3>(kAccBias);
   x.gyro_bias += dx.segment<3>(kGyroBias);
+  x.lo_bias += dx.segment<3>(kLoBias);
   const Mat3 G = Mat3::Identity() - 0.5 * skew(dtheta);
   P.middleRows<3>(kAtt) = (G * P.middleRows<3>(kAtt)).eval();
   P.middleCols<3>(kAtt) = (P.middleCols<3>(kAtt) * G.transpose()).eval();
   P.triangularView<Eigen::StrictlyLower>() = P.transpose();  // exactly symmetric again
 }
 
-/// Update with a measurement whose Jacobian selects one contiguous block of the error state:
-/// H = [0 .. I_M (at `offset`) .. 0]. `residual` is z - h(x). The selection structure makes S,
-/// K and the Joseph form cost O(15 * 15 * M) instead of dense 15x15 products.
-/// With `hold_biases` the bias rows of K are zeroed (Schmidt "consider" states). With
+/// Update from the cross covariance L = P H^T and the innovation covariance S = H P H^T + R of a
+/// measurement, for a Jacobian H with few non-zero blocks (the callers form L and S from them at
+/// O(18 * 18 * M)). `residual` is z - h(x).
+/// With `hold_biases` the IMU-bias rows of K are zeroed (Schmidt "consider" states). With
 /// `unobservable_axis` (a unit vector in the body frame) the attitude and gyro-bias rows of K lose
 /// their component along it: the measurement carries no information about a rotation about that
 /// axis, and letting it correct one through linearisation errors makes the filter inconsistent
 /// (the yaw of a velocity-aided INS; cf. observability-constrained EKFs).
 template <int M>
-UpdateReport update_selected_block(NominalState& x, Covariance& P,
-                                   const Eigen::Matrix<double, M, 1>& residual,
-                                   const Eigen::Matrix<double, M, M>& R, int offset,
-                                   double chi2_gate, bool hold_biases, bool force = false,
-                                   const Vec3* unobservable_axis = nullptr) {
+UpdateReport update_from_cross_covariance(NominalState& x, Covariance& P,
+                                          const Eigen::Matrix<double, M, 1>& residual,
+                                          const Eigen::Matrix<double, kStateDim, M>& L,
+                                          const Eigen::Matrix<double, M, M>& S, double chi2_gate,
+                                          bool hold_biases, bool force = false,
+                                          const Vec3* unobservable_axis = nullptr) {
   using MatM = Eigen::Matrix<double, M, M>;
   using Gain = Eigen::Matrix<double, kStateDim, M>;
   UpdateReport rep;
-  const MatM S = P.template block<M, M>(offset, offset) + R;
   const Eigen::LLT<MatM> llt(S);
   if (llt.info() != Eigen::Success) {
     rep.outcome = UpdateOutcome::kNotPositiveDefinite;
@@ -59,19 +60,18 @@ UpdateReport update_selected_block(NominalState& x, Covariance& P,
     rep.outcome = UpdateOutcome::kGated;
     return rep;
   }
-  // K = P H^T S^-1 = L S^-1 with L = P(:, block)   (S symmetric: K^T = S^-1 L^T).
-  const Gain L = P.template middleCols<M>(offset);
+  // K = P H^T S^-1 = L S^-1   (S symmetric: K^T = S^-1 L^T).
   // S^-1 in closed form (3x3 cofactors; LU above that): cheaper than a blocked triangular solve
-  // with 15 right-hand sides at these sizes. S is known positive definite from the LLT above.
+  // with 18 right-hand sides at these sizes. S is known positive definite from the LLT above.
   const MatM S_inv = S.inverse();
   Gain K = L * S_inv;
-  if (hold_biases) K.template bottomRows<6>().setZero();
+  if (hold_biases) K.template middleRows<6>(kAccBias).setZero();
   if (unobservable_axis) {
     const Mat3 project = Mat3::Identity() - (*unobservable_axis) * unobservable_axis->transpose();
     K.template middleRows<3>(kAtt) = (project * K.template middleRows<3>(kAtt)).eval();
     K.template middleRows<3>(kGyroBias) = (project * K.template middleRows<3>(kGyroBias)).eval();
   }
-  // Joseph form P+ = (I - K H) P (I - K H)^T + K R K^T expanded for a selection H:
+  // Joseph form P+ = (I - K H) P (I - K H)^T + K R K^T expanded with L = P H^T:
   //   P+ = P - K L^T - L K^T + K S K^T = P + K N^T - L K^T,   N = K S - L,
   // exact for any gain K (N = 0 for the optimal one; not for held biases). Only the upper triangle
   // is kept and mirrored, so P stays exactly symmetric.
@@ -84,7 +84,22 @@ UpdateReport update_selected_block(NominalState& x, Covariance& P,
   return rep;
 }
 
-/// Update with a general Jacobian H (M x 15); the same gating, Joseph form and reset.
+/// Update with a measurement whose Jacobian selects one contiguous block of the error state:
+/// H = [0 .. I_M (at `offset`) .. 0], so L is a block of P's columns and S a diagonal block of P
+/// plus R. The rest as update_from_cross_covariance.
+template <int M>
+UpdateReport update_selected_block(NominalState& x, Covariance& P,
+                                   const Eigen::Matrix<double, M, 1>& residual,
+                                   const Eigen::Matrix<double, M, M>& R, int offset,
+                                   double chi2_gate, bool hold_biases, bool force = false,
+                                   const Vec3* unobservable_axis = nullptr) {
+  const Eigen::Matrix<double, M, M> S = P.template block<M, M>(offset, offset) + R;
+  const Eigen::Matrix<double, kStateDim, M> L = P.template middleCols<M>(offset);
+  return update_from_cross_covariance<M>(x, P, residual, L, S, chi2_gate, hold_biases, force,
+                                         unobservable_axis);
+}
+
+/// Update with a general Jacobian H (M x 18); the same gating, Joseph form and reset.
 template <int M>
 UpdateReport update_dense(NominalState& x, Covariance& P,
                           const Eigen::Matrix<double, M, 1>& residual,
@@ -107,7 +122,7 @@ UpdateReport update_dense(NominalState& x, Covariance& P,
     return rep;
   }
   Gain K = llt.solve(PHt.transpose()).transpose();
-  if (hold_biases) K.template bottomRows<6>().setZero();
+  if (hold_biases) K.template middleRows<6>(kAccBias).setZero();
   const Covariance IKH = Covariance::Identity() - K * H;
   P = IKH * P * IKH.transpose() + K * R * K.transpose();
   P.template triangularView<Eigen::StrictlyLower>() = P.transpose();

@@ -11,7 +11,7 @@
 
 namespace legato {
 
-/// Upper triangle of the 15 x 15 covariance, row by row (P is kept exactly symmetric).
+/// Upper triangle of the 18 x 18 covariance, row by row (P is kept exactly symmetric).
 inline constexpr int kCovUpperSize = kStateDim * (kStateDim + 1) / 2;
 
 enum class StepKind : std::uint8_t {
@@ -28,8 +28,9 @@ struct HistoryEntry {
   Vec3 lo_mean_foot = Vec3::Zero();  // weighted mean foot position of that measurement
   std::array<double, 6> lo_cov{};    // its covariance, upper triangle
   // Posterior.
-  std::array<double, 16> x{};  // p, v, q (x, y, z, w), b_a, b_w
+  std::array<double, 19> x{};  // p, v, q (x, y, z, w), b_a, b_w, b_lo
   std::array<double, kCovUpperSize> P{};
+  TimeNs last_correction_ns = FilterState::kNoCorrection;
   std::int32_t consecutive_lo_refusals = 0;
   std::int16_t first_correction = -1;  // index into the correction pool, -1 for none
   StepKind kind = StepKind::kAnchor;

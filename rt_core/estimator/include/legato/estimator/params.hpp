@@ -16,6 +16,16 @@ struct ImuNoiseParams {
   /// the estimate by what they measure; it changes nothing without them (position is not
   /// observed by leg odometry). 0: a perfect model.
   double position_random_walk = 0.0;
+  /// Not IMU figures either: random walks (m/s/sqrt(s)) of leg odometry's velocity bias b_lo in
+  /// the world frame, across and along gravity. The feet settling into the ground and the legs'
+  /// compliance make leg odometry's vertical velocity wrong by mm/s for seconds; VO and AICP
+  /// corrections estimate it through this state. 0: b_lo stays 0 (the filter of paper eq. 1).
+  double lo_bias_random_walk_horizontal = 0.0;
+  double lo_bias_random_walk_vertical = 0.0;
+  /// The random walks run only while a VO or AICP correction has been applied within this many
+  /// seconds: without corrections nothing observes b_lo, and an uncertainty that grows there
+  /// would take leg odometry's velocity away from the filter (the height would follow the IMU).
+  double lo_bias_window_s = 10.0;
 };
 
 /// Plausibility limits of one IMU sample: beyond them the frame is corrupt and is refused.
