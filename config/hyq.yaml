@@ -143,8 +143,11 @@ estimator:
     accel_noise_density: 9.8e-4      # m/s^2/sqrt(Hz), velocity random walk
     gyro_bias_random_walk: 1.0e-6    # rad/s^2/sqrt(Hz)
     accel_bias_random_walk: 1.0e-5   # m/s^3/sqrt(Hz)
-    position_random_walk: 0.01     # m/sqrt(s): slow leg-odometry drift (not an IMU figure); lets
+    position_random_walk: 0.003    # m/sqrt(s): slow leg-odometry drift (not an IMU figure); lets
                                      # VO/AICP corrections move the estimate (docs/tuning.md)
+    lo_bias_random_walk_horizontal: 0.0   # m/s/sqrt(s): leg odometry's velocity bias b_lo, a
+    lo_bias_random_walk_vertical: 0.002   # state the VO/AICP corrections estimate (feet settling)
+    lo_bias_window_s: 10.0           # s: b_lo's random walk runs while a correction came this recently
 
   imu_limits:                    # a sample beyond these is a corrupt frame and is refused
     max_angular_rate: 35.0           # rad/s (2000 deg/s, the range of common MEMS gyros)

@@ -77,7 +77,7 @@ Outcome run(const std::vector<sim::SimSample>& s, double lo_bias_random_walk,
 TEST(LegOdometryBias, AicpPosesTeachTheSettlingAndTheHeightDriftsLess) {
   const std::vector<sim::SimSample> s = settling_trot(40.0);
   const Outcome without = run(s, 0.0, s.size());
-  const Outcome with = run(s, 0.005, s.size());
+  const Outcome with = run(s, 0.002, s.size());
   std::printf(
       "height error after 15 s, RMS / mean: %.2f / %.2f mm without b_lo, %.2f / %.2f mm with; "
       "b_lo z %.2f mm/s\n",
@@ -94,7 +94,7 @@ TEST(LegOdometryBias, AicpPosesTeachTheSettlingAndTheHeightDriftsLess) {
 TEST(LegOdometryBias, WithoutCorrectionsItIsNeverDrivenAndNothingChanges) {
   const std::vector<sim::SimSample> s = settling_trot(20.0);
   const Outcome off = run(s, 0.0, 0);
-  const Outcome on = run(s, 0.005, 0);
+  const Outcome on = run(s, 0.002, 0);
   EXPECT_EQ(on.lo_bias, Vec3::Zero());
   EXPECT_EQ(on.lo_bias_var_z, 0.0);
   EXPECT_EQ(on.heights, off.heights);  // bit for bit
@@ -106,11 +106,11 @@ TEST(LegOdometryBias, ItsUncertaintyStopsGrowingWhenCorrectionsStop) {
   // odometry's updates), from 31 s to the end.
   const std::vector<sim::SimSample> s = settling_trot(40.0);
   auto until = [&](std::size_t ticks) {
-    return run(std::vector<sim::SimSample>(s.begin(), s.begin() + static_cast<long>(ticks)), 0.005,
+    return run(std::vector<sim::SimSample>(s.begin(), s.begin() + static_cast<long>(ticks)), 0.002,
                20000);
   };
   const Outcome at22 = until(22000), at31 = until(31000);
-  const Outcome at40 = run(s, 0.005, 20000);
+  const Outcome at40 = run(s, 0.002, 20000);
   std::printf("b_lo z sigma: %.2f mm/s at 22 s, %.2f at 31 s, %.2f at 40 s\n",
               std::sqrt(at22.lo_bias_var_z) * 1e3, std::sqrt(at31.lo_bias_var_z) * 1e3,
               std::sqrt(at40.lo_bias_var_z) * 1e3);
