@@ -84,8 +84,8 @@ for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
             assert math.isfinite(float(r[k])) and float(r[k]) >= 0.0, r
     before = statistics.median(float(r["reading_error_m"]) for r in sent)
     after = statistics.median(float(r["icp_error_m"]) for r in sent)
-    # With the VO too the estimator's own pose is already within 1.5 cm (seed 3: 14.7 mm, the
-    # ICP's 10.3); with AICP alone 18.3 against 7.3 mm.
+    # With the VO too the estimator's own pose is already within 1.5 cm (seed 3: 13.9 mm, the
+    # ICP's 9.8); with AICP alone 18.8 against 5.8 mm.
     gain = 0.7 if cfg == "imu-lo-aicp" else 0.9
     assert after < gain * before and after < 0.02, (cfg, before, after)
 PYEOF
