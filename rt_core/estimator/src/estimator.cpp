@@ -12,11 +12,6 @@ namespace {
 
 bool finite(const Vec3& v) { return v.allFinite(); }
 
-/// P(:, block) * A for a 3-column block of P.
-Eigen::Matrix<double, kStateDim, 3> P_columns_times(const Covariance& P, int block, const Mat3& A) {
-  return P.middleCols<3>(block) * A;
-}
-
 Covariance initial_covariance(const InitParams& p) {
   Eigen::Matrix<double, kStateDim, 1> d;
   d.segment<3>(kPos).setConstant(p.sigma_position * p.sigma_position);
@@ -113,19 +108,15 @@ UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& 
   // the update must not rotate about.
   const Vec3 vertical_in_body = s.x.orientation.conjugate() * Vec3::UnitZ();
   // h(x) = v + R^T b_lo: leg odometry measures the base velocity plus its own slow bias (world
-  // frame). H = [0, I, [R^T b_lo]x, 0, 0, R^T] (R = R_hat Exp(dtheta)), so L = P H^T and
-  // S = H L + R from three column blocks of P.
+  // frame). H = [0, I, [R^T b_lo]x, 0, 0, R^T] (R = R_hat Exp(dtheta)).
   const Mat3 R_wi = s.x.orientation.toRotationMatrix();
   const Vec3 bias_in_body = R_wi.transpose() * s.x.lo_bias;
-  const Mat3 H_att = skew(bias_in_body);
-  const Eigen::Matrix<double, kStateDim, 3> L = P_columns_times(s.P, kVel, Mat3::Identity()) +
-                                                P_columns_times(s.P, kAtt, H_att.transpose()) +
-                                                P_columns_times(s.P, kLoBias, R_wi);
-  const Mat3 S = L.middleRows<3>(kVel) + H_att * L.middleRows<3>(kAtt) +
-                 R_wi.transpose() * L.middleRows<3>(kLoBias) + R;
-  const UpdateReport rep = update_from_cross_covariance<3>(
-      s.x, s.P, Vec3(v_meas - s.x.velocity - bias_in_body), L, Mat3(0.5 * (S + S.transpose())),
-      params_.gating.chi2_3dof, params_.bias_mode == BiasMode::kHold, force, &vertical_in_body);
+  const std::array<JacobianBlock, 3> H = {JacobianBlock{kVel, Mat3::Identity()},
+                                          JacobianBlock{kAtt, skew(bias_in_body)},
+                                          JacobianBlock{kLoBias, R_wi.transpose()}};
+  const UpdateReport rep = update_block_jacobian<3>(
+      s.x, s.P, Vec3(v_meas - s.x.velocity - bias_in_body), H, R, params_.gating.chi2_3dof,
+      params_.bias_mode == BiasMode::kHold, force, &vertical_in_body);
   switch (rep.outcome) {
     case UpdateOutcome::kApplied:
       if (count) ++counters_.lo_updates;

@@ -19,6 +19,20 @@ Covariance random_spd(std::mt19937_64& rng) {
   return A * A.transpose() * 1e-3 + Covariance::Identity() * 1e-4;
 }
 
+/// A structured update (a) and the dense Joseph one (b) of the same measurement from the same
+/// state: both applied, the same distance, covariance and state.
+void expect_same_update(const UpdateReport& a, const UpdateReport& b, const NominalState& x1,
+                        const NominalState& x2, const Covariance& P1, const Covariance& P2) {
+  ASSERT_EQ(a.outcome, UpdateOutcome::kApplied);
+  ASSERT_EQ(b.outcome, UpdateOutcome::kApplied);
+  EXPECT_NEAR(a.mahalanobis2, b.mahalanobis2, 1e-9);
+  EXPECT_LT((P1 - P2).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LT((x1.position - x2.position).norm(), 1e-15);
+  EXPECT_LT((x1.velocity - x2.velocity).norm(), 1e-15);
+  EXPECT_LT(quat_log(x1.orientation.conjugate() * x2.orientation).norm(), 1e-15);
+  EXPECT_LT((x1.lo_bias - x2.lo_bias).norm(), 1e-15);
+}
+
 TEST(EkfUpdate, SelectedBlockEqualsDenseJoseph) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -34,13 +48,7 @@ TEST(EkfUpdate, SelectedBlockEqualsDenseJoseph) {
       H.block<3, 3>(0, offset).setIdentity();
       const auto a = update_selected_block<3>(x1, P1, r, R, offset, 1e9, hold);
       const auto b = update_dense<3>(x2, P2, r, H, R, 1e9, hold);
-      ASSERT_EQ(a.outcome, UpdateOutcome::kApplied);
-      ASSERT_EQ(b.outcome, UpdateOutcome::kApplied);
-      EXPECT_NEAR(a.mahalanobis2, b.mahalanobis2, 1e-9);
-      EXPECT_LT((P1 - P2).cwiseAbs().maxCoeff(), 1e-15);
-      EXPECT_LT((x1.position - x2.position).norm(), 1e-15);
-      EXPECT_LT((x1.velocity - x2.velocity).norm(), 1e-15);
-      EXPECT_LT(quat_log(x1.orientation.conjugate() * x2.orientation).norm(), 1e-15);
+      expect_same_update(a, b, x1, x2, P1, P2);
       if (hold) {
         EXPECT_EQ(x1.accel_bias, Vec3::Zero());
         EXPECT_EQ(x1.gyro_bias, Vec3::Zero());
@@ -52,36 +60,30 @@ TEST(EkfUpdate, SelectedBlockEqualsDenseJoseph) {
   }
 }
 
-// Leg odometry's model h = v + R^T b_lo: H has blocks at the velocity, the attitude and the bias.
-// The update from L = P H^T and S = H L + R equals the dense Joseph update, and moves the bias.
-TEST(EkfUpdate, CrossCovarianceUpdateEqualsDenseJoseph) {
+// Leg odometry's model h = v + R^T b_lo (Estimator::apply_leg_odometry): H has blocks at the
+// velocity, the attitude and the bias. The update from those blocks equals the dense Joseph
+// update, and moves the bias.
+TEST(EkfUpdate, BlockJacobianUpdateEqualsDenseJoseph) {
   std::mt19937_64 rng(4);
   std::normal_distribution<double> n(0.0, 1.0);
   for (bool hold : {false, true}) {
     NominalState x1;
     x1.orientation = quat_exp(Vec3(0.1, -0.2, 0.3));
+    x1.lo_bias = Vec3(0.0, 0.0, 0.004);
     NominalState x2 = x1;
     Covariance P1 = random_spd(rng), P2 = P1;
     const Vec3 r(0.01 * n(rng), 0.01 * n(rng), 0.01 * n(rng));
     const Mat3 R = Mat3::Identity() * 1e-3;
     const Mat3 Rt = x1.orientation.toRotationMatrix().transpose();
-    const Mat3 H_att = skew(Rt * Vec3(0.0, 0.0, 0.004));
+    const std::array<JacobianBlock, 3> blocks = {JacobianBlock{kVel, Mat3::Identity()},
+                                                 JacobianBlock{kAtt, skew(Rt * x1.lo_bias)},
+                                                 JacobianBlock{kLoBias, Rt}};
     Eigen::Matrix<double, 3, kStateDim> H = Eigen::Matrix<double, 3, kStateDim>::Zero();
-    H.block<3, 3>(0, kVel).setIdentity();
-    H.block<3, 3>(0, kAtt) = H_att;
-    H.block<3, 3>(0, kLoBias) = Rt;
-    const Eigen::Matrix<double, kStateDim, 3> L = P1 * H.transpose();
-    const Mat3 S = H * L + R;
-    const auto a =
-        update_from_cross_covariance<3>(x1, P1, r, L, Mat3(0.5 * (S + S.transpose())), 1e9, hold);
+    for (const JacobianBlock& b : blocks) H.block<3, 3>(0, b.offset) = b.J;
+    const auto a = update_block_jacobian<3>(x1, P1, r, blocks, R, 1e9, hold);
     const auto b = update_dense<3>(x2, P2, r, H, R, 1e9, hold);
-    ASSERT_EQ(a.outcome, UpdateOutcome::kApplied);
-    ASSERT_EQ(b.outcome, UpdateOutcome::kApplied);
-    EXPECT_NEAR(a.mahalanobis2, b.mahalanobis2, 1e-9);
-    EXPECT_LT((P1 - P2).cwiseAbs().maxCoeff(), 1e-15);
-    EXPECT_LT((x1.velocity - x2.velocity).norm(), 1e-15);
-    EXPECT_LT((x1.lo_bias - x2.lo_bias).norm(), 1e-15);
-    EXPECT_GT(x1.lo_bias.norm(), 1e-4);  // the bias is a state the update corrects
+    expect_same_update(a, b, x1, x2, P1, P2);
+    EXPECT_GT((x1.lo_bias - Vec3(0.0, 0.0, 0.004)).norm(), 1e-4);  // the update corrects b_lo
     if (hold) {
       EXPECT_EQ(x1.accel_bias, Vec3::Zero());  // held IMU biases only
     }

@@ -4,6 +4,8 @@
 // attitude reset Jacobian.
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <array>
+#include <cstddef>
 
 #include "legato/estimator/state.hpp"
 
@@ -97,6 +99,32 @@ UpdateReport update_selected_block(NominalState& x, Covariance& P,
   const Eigen::Matrix<double, kStateDim, M> L = P.template middleCols<M>(offset);
   return update_from_cross_covariance<M>(x, P, residual, L, S, chi2_gate, hold_biases, force,
                                          unobservable_axis);
+}
+
+/// One 3 x 3 block of a 3-row measurement Jacobian: H(:, offset .. offset + 2) = J.
+struct JacobianBlock {
+  int offset = 0;
+  Mat3 J = Mat3::Identity();
+};
+
+/// Update with a 3-row measurement whose Jacobian is a few 3 x 3 blocks (the rest zero), such as
+/// leg odometry's h = v + R^T b_lo: L = P H^T = sum_j P(:, o_j) J_j^T and S = sum_j J_j L(o_j, :)
+/// + R are formed from those columns of P only. The rest as update_from_cross_covariance.
+template <std::size_t N>
+UpdateReport update_block_jacobian(NominalState& x, Covariance& P, const Vec3& residual,
+                                   const std::array<JacobianBlock, N>& H, const Mat3& R,
+                                   double chi2_gate, bool hold_biases, bool force = false,
+                                   const Vec3* unobservable_axis = nullptr) {
+  static_assert(N >= 1);
+  Eigen::Matrix<double, kStateDim, 3> L =
+      P.template middleCols<3>(H[0].offset) * H[0].J.transpose();
+  for (std::size_t j = 1; j < N; ++j)
+    L += P.template middleCols<3>(H[j].offset) * H[j].J.transpose();
+  Mat3 S = H[0].J * L.template middleRows<3>(H[0].offset);
+  for (std::size_t j = 1; j < N; ++j) S += H[j].J * L.template middleRows<3>(H[j].offset);
+  S += R;
+  return update_from_cross_covariance<3>(x, P, residual, L, Mat3(0.5 * (S + S.transpose())),
+                                         chi2_gate, hold_biases, force, unobservable_axis);
 }
 
 /// Update with a general Jacobian H (M x 18); the same gating, Joseph form and reset.
