@@ -32,6 +32,10 @@ assert len(vo) == 1 and vo[0]["imu"] == "fog" and vo[0]["dir"] == "fog-imu-lo-vo
 v = vo[0]["vo"]
 assert v["windows"] >= 5 and v["attached"] + v["refused"] + v["pending"] == v["windows"], v
 assert v["refused"] == 0 and v["attached"] >= v["windows"] - 1, v
+# Each failed frame is counted under one reason.
+assert sum(v["failed_by"].values()) == v["failed"] <= v["frames"] - v["tracked"], v
+assert set(v["failed_by"]) == {"dark", "blurred", "no_depth", "too_few_features",
+                               "too_few_inliers", "high_reprojection"}, v
 assert vo[0]["correction_magnitude_m"] > 0.0, vo[0]
 # The VO windows bring the drift down (paper Table II: 3.27 -> 1.67 cm/m).
 assert vo[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (vo[0], run)

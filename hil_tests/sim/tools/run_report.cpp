@@ -164,13 +164,16 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
       std::snprintf(gated_text, sizeof gated_text, "%llu of them gated by the Mahalanobis test",
                     gated_count);
     std::fprintf(out,
-                 "VO %s %s: %ld frames, %ld tracked, %ld failed, %ld windows sent, %ld attached "
-                 "(%s), %ld refused by the estimator, %ld "
+                 "VO %s %s: %ld frames, %ld tracked, %ld failed (dark %ld, blurred %ld, no depth "
+                 "%ld, too few features %ld, too few inliers %ld, high reprojection %ld), %ld "
+                 "windows sent, %ld attached (%s), %ld refused by the estimator, %ld "
                  "still in flight at the end; %.0f inliers per frame, %.1f ms per frame; "
                  "corrections moved the published position by %.2f cm on average\n",
                  r.imu.c_str(), pretty_config(r.config), r.vo.frames, r.vo.tracked, r.vo.failed,
-                 r.vo.windows, r.vo.attached, gated_text, r.vo.refused, r.vo.pending,
-                 r.vo.mean_inliers, r.vo.vo_ms_per_frame, 100.0 * r.correction_magnitude_m);
+                 r.vo.dark, r.vo.blurred, r.vo.no_depth, r.vo.too_few_features,
+                 r.vo.too_few_inliers, r.vo.high_reprojection, r.vo.windows, r.vo.attached,
+                 gated_text, r.vo.refused, r.vo.pending, r.vo.mean_inliers, r.vo.vo_ms_per_frame,
+                 100.0 * r.correction_magnitude_m);
   }
   for (const auto& r : runs) {
     const AicpRunStatistics& a = r.aicp;
@@ -231,10 +234,15 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << (r.vo.attached + r.aicp.attached > 0 ? std::to_string(r.correction_magnitude_m)
                                                 : std::string("null"))
         << ",\"vo\":{\"frames\":" << r.vo.frames << ",\"tracked\":" << r.vo.tracked
-        << ",\"failed\":" << r.vo.failed << ",\"windows\":" << r.vo.windows
-        << ",\"attached\":" << r.vo.attached << ",\"refused\":" << r.vo.refused
-        << ",\"pending\":" << r.vo.pending << ",\"mean_inliers\":" << r.vo.mean_inliers
-        << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame << "}"
+        << ",\"failed\":" << r.vo.failed << ",\"failed_by\":{\"dark\":" << r.vo.dark
+        << ",\"blurred\":" << r.vo.blurred << ",\"no_depth\":" << r.vo.no_depth
+        << ",\"too_few_features\":" << r.vo.too_few_features
+        << ",\"too_few_inliers\":" << r.vo.too_few_inliers
+        << ",\"high_reprojection\":" << r.vo.high_reprojection << "}"
+        << ",\"windows\":" << r.vo.windows << ",\"attached\":" << r.vo.attached
+        << ",\"refused\":" << r.vo.refused << ",\"pending\":" << r.vo.pending
+        << ",\"mean_inliers\":" << r.vo.mean_inliers << ",\"ms_per_frame\":" << r.vo.vo_ms_per_frame
+        << "}"
         << ",\"aicp\":{\"sweeps\":" << r.aicp.sweeps << ",\"aligned\":" << r.aicp.aligned
         << ",\"partial\":" << r.aicp.partial << ",\"references\":" << r.aicp.references
         << ",\"forced_updates\":" << r.aicp.forced_updates

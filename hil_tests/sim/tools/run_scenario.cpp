@@ -18,6 +18,32 @@
 namespace legato::tools {
 namespace {
 
+/// A failed frame counted by its reason.
+void count_failure(vo::FrameOutcome o, VoRunStatistics& s) {
+  switch (o) {
+    case vo::FrameOutcome::kDark:
+      ++s.dark;
+      break;
+    case vo::FrameOutcome::kBlurred:
+      ++s.blurred;
+      break;
+    case vo::FrameOutcome::kNoDepth:
+      ++s.no_depth;
+      break;
+    case vo::FrameOutcome::kTooFewFeatures:
+      ++s.too_few_features;
+      break;
+    case vo::FrameOutcome::kTooFewInliers:
+      ++s.too_few_inliers;
+      break;
+    case vo::FrameOutcome::kHighReprojection:
+      ++s.high_reprojection;
+      break;
+    default:
+      break;
+  }
+}
+
 /// A VO window waiting for its arrival tick.
 struct InFlight {
   long attach_tick = 0;
@@ -258,7 +284,10 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
           ++r.result.vo.tracked;
           r.inliers += fr.inliers;
         }
-        if (vo::is_failure(fr.outcome)) ++r.result.vo.failed;
+        if (vo::is_failure(fr.outcome)) {
+          ++r.result.vo.failed;
+          count_failure(fr.outcome, r.result.vo);
+        }
         if (m) {
           ++r.result.vo.windows;
           r.result.vo_windows.push_back(
