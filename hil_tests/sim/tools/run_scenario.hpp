@@ -58,7 +58,7 @@ struct VoWindowRecord {
 struct VoRunStatistics {
   long frames = 0;
   long tracked = 0;
-  long failed = 0;  // dark, blurred, no depth, too few inliers, high reprojection
+  long failed = 0;  // frames that reset tracking (vo::is_failure)
   /// The failures by reason (vo::FrameOutcome).
   long dark = 0, blurred = 0, no_depth = 0, too_few_features = 0, too_few_inliers = 0,
        high_reprojection = 0;
