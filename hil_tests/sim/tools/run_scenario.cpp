@@ -18,29 +18,24 @@
 namespace legato::tools {
 namespace {
 
-/// A failed frame counted by its reason.
-void count_failure(vo::FrameOutcome o, VoRunStatistics& s) {
+/// The counter of a failed frame's reason in s (nullptr for an outcome that is no failure).
+long* failure_counter(vo::FrameOutcome o, VoRunStatistics& s) {
+  using vo::FrameOutcome;
   switch (o) {
-    case vo::FrameOutcome::kDark:
-      ++s.dark;
-      break;
-    case vo::FrameOutcome::kBlurred:
-      ++s.blurred;
-      break;
-    case vo::FrameOutcome::kNoDepth:
-      ++s.no_depth;
-      break;
-    case vo::FrameOutcome::kTooFewFeatures:
-      ++s.too_few_features;
-      break;
-    case vo::FrameOutcome::kTooFewInliers:
-      ++s.too_few_inliers;
-      break;
-    case vo::FrameOutcome::kHighReprojection:
-      ++s.high_reprojection;
-      break;
+    case FrameOutcome::kDark:
+      return &s.dark;
+    case FrameOutcome::kBlurred:
+      return &s.blurred;
+    case FrameOutcome::kNoDepth:
+      return &s.no_depth;
+    case FrameOutcome::kTooFewFeatures:
+      return &s.too_few_features;
+    case FrameOutcome::kTooFewInliers:
+      return &s.too_few_inliers;
+    case FrameOutcome::kHighReprojection:
+      return &s.high_reprojection;
     default:
-      break;
+      return nullptr;
   }
 }
 
@@ -286,7 +281,7 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
         }
         if (vo::is_failure(fr.outcome)) {
           ++r.result.vo.failed;
-          count_failure(fr.outcome, r.result.vo);
+          if (long* reason = failure_counter(fr.outcome, r.result.vo)) ++*reason;
         }
         if (m) {
           ++r.result.vo.windows;
