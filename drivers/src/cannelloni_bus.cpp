@@ -19,6 +19,7 @@
 
 #include "bus_common.hpp"
 #include "error_frames.hpp"
+#include "legato/drivers/receive_clock.hpp"
 #include "socket_options.hpp"
 
 namespace legato::drivers {
@@ -26,12 +27,6 @@ namespace {
 
 using detail::errno_text;
 using detail::to_ns;
-
-TimeNs realtime_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_REALTIME, &t);
-  return to_ns(t);
-}
 
 std::uint32_t read_be32(const std::uint8_t* p) {
   return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
@@ -111,44 +106,8 @@ struct CannelloniBus::Buffers {
   TimeNs packet_time = 0;  // its receive time, MONOTONIC
   TimeNs batch_mono = 0;   // MONOTONIC when the batch was read
 
-  // REALTIME - MONOTONIC (see update_clock_offset) and how well it is known.
-  TimeNs clock_offset = 0;
-  TimeNs clock_offset_error = 0;
-  bool clock_offset_valid = false;
-
-  /// Reads the clocks after a recvmmsg: batch_mono, and REALTIME - MONOTONIC. The offset is
-  /// measured between two MONOTONIC reads (the best of three): a preemption between the reads
-  /// (hundreds of us on a loaded host) would otherwise shift every stamp of the batch. NTP slews
-  /// both clocks alike, so the offset only moves when the wall clock is stepped: an estimate is
-  /// kept while new measurements agree with it within their read gap, replaced by a tighter one,
-  /// or by one that disagrees (a step).
-  static constexpr TimeNs kTightHalfGapNs = 5'000;
-  void update_clock_offset() {
-    TimeNs best = 0;
-    TimeNs best_half_gap = 0;
-    for (int k = 0; k < 3; ++k) {
-      const TimeNs m1 = monotonic_now_ns();
-      const TimeNs r = realtime_ns();
-      const TimeNs m2 = monotonic_now_ns();
-      const TimeNs half_gap = (m2 - m1) / 2 + 1;
-      if (k == 0 || half_gap < best_half_gap) {
-        best = r - (m1 + (m2 - m1) / 2);
-        best_half_gap = half_gap;
-      }
-      batch_mono = m2;
-      if (best_half_gap < 1'000) break;
-    }
-    // A loose measurement (a preemption between the reads) never replaces an estimate.
-    if (clock_offset_valid && best_half_gap > kTightHalfGapNs) return;
-    const bool agrees = clock_offset_valid &&
-                        best - best_half_gap <= clock_offset + clock_offset_error &&
-                        best + best_half_gap >= clock_offset - clock_offset_error;
-    if (!agrees || best_half_gap < clock_offset_error) {
-      clock_offset = best;
-      clock_offset_error = best_half_gap;
-      clock_offset_valid = true;
-    }
-  }
+  RealtimeOffset clock_offset;  // REALTIME - MONOTONIC, measured after each recvmmsg
+  ReceiveOrder order;           // the packets' receive times, never backwards
 };
 
 CannelloniBus::CannelloniBus(CannelloniOptions options)
@@ -343,9 +302,9 @@ bool CannelloniBus::open_packet() {
   TimeNs t = b.batch_mono;
   if (options_.timestamps == TimestampSource::kSoftware && stamps != nullptr) {
     const TimeNs sw = to_ns(stamps->ts[0]);
-    if (sw != 0) t = sw - b.clock_offset;  // realtime - (realtime_now - monotonic_now)
+    if (sw != 0) t = sw - b.clock_offset.offset();  // realtime - (realtime_now - monotonic_now)
   }
-  b.packet_time = t;
+  b.packet_time = b.order.place(t, b.batch_mono);
   b.cursor = cannelloni::kHeaderBytes;
   b.frames_left = count;
   b.open = true;
@@ -392,7 +351,7 @@ std::size_t CannelloniBus::drain(std::span<CanFrame> out) {
       b.count = static_cast<std::size_t>(n);
       b.next = 0;
       b.open = false;
-      b.update_clock_offset();
+      b.batch_mono = b.clock_offset.measure();
       if (b.count < want) socket_empty = true;
     }
     if (!b.open && !open_packet()) {

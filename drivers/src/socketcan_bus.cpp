@@ -237,8 +237,8 @@ std::size_t SocketCanBus::drain(std::span<CanFrame> out) {
     }
     if (n == 0) break;
     ++stats_.drains;
-    const TimeNs mono = monotonic_now_ns();
-    const TimeNs offset = clock_ns(CLOCK_REALTIME) - mono;
+    const TimeNs mono = realtime_offset_.measure();
+    const TimeNs offset = realtime_offset_.offset();
     for (int i = 0; i < n; ++i) {
       const RxSlot& s = slots_[i];
       const unsigned bytes = msgs[static_cast<std::size_t>(i)].msg_len;
@@ -257,7 +257,8 @@ std::size_t SocketCanBus::drain(std::span<CanFrame> out) {
       f.bitrate_switch = f.fd && (s.frame.flags & CANFD_BRS) != 0;
       f.len = std::min<std::uint8_t>(s.frame.len, f.fd ? CANFD_MAX_DLEN : CAN_MAX_DLEN);
       std::memcpy(f.data.data(), s.frame.data, f.len);
-      f.rx_time_ns = to_monotonic(&msgs[static_cast<std::size_t>(i)].msg_hdr, mono, offset);
+      f.rx_time_ns = order_.place(
+          to_monotonic(&msgs[static_cast<std::size_t>(i)].msg_hdr, mono, offset), mono);
       if (f.error) {
         ++stats_.rx_error_frames;
         detail::apply_error_frame(f, state_, stats_);

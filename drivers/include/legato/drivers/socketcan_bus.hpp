@@ -15,6 +15,7 @@
 
 #include "legato/drivers/can_bus.hpp"
 #include "legato/drivers/can_frame.hpp"
+#include "legato/drivers/receive_clock.hpp"
 #include "legato/drivers/socketcan_types.hpp"
 
 namespace legato::drivers {
@@ -59,6 +60,8 @@ class SocketCanBus final : public CanBus {
   TimeNs hw_offset_ns_ = 0;  // MONOTONIC - hardware clock (lower envelope)
   TimeNs hw_offset_updated_ns_ = 0;
   bool hw_offset_valid_ = false;
+  RealtimeOffset realtime_offset_;  // REALTIME - MONOTONIC, measured after each recvmmsg
+  ReceiveOrder order_;              // the frames' receive times, never backwards
   std::vector<std::string> warnings_;
   RxSlot* slots_ = nullptr;  // kBatch receive buffers, allocated once in the constructor
 };
