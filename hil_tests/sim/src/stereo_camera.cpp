@@ -2,6 +2,7 @@
 #include "legato/sim/stereo_camera.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -69,7 +70,35 @@ StereoCameraSpec::StereoCameraSpec() {
 }
 
 StereoCamera::StereoCamera(const StereoCameraSpec& spec, const World& world)
-    : spec_(spec), world_(world), rng_(spec.seed) {}
+    : spec_(spec), world_(world), rng_(spec.seed), exposure_s_(spec.exposure_s) {}
+
+void StereoCamera::adjust_exposure(const CameraFrame& frame) {
+  const AutoExposureSpec& ae = spec_.auto_exposure;
+  if (!ae.enabled || frame.grey.empty() || spec_.exposure_s <= 0.0) return;
+  // The metered percentile from the grey levels' histogram.
+  std::array<std::size_t, 256> histogram{};
+  for (const std::uint8_t g : frame.grey) ++histogram[g];
+  const auto wanted = static_cast<std::size_t>(
+      std::ceil(ae.metered_fraction * static_cast<double>(frame.grey.size())));
+  std::size_t below = 0;
+  int level = 0;
+  for (; level < 255; ++level) {
+    below += histogram[static_cast<std::size_t>(level)];
+    if (below >= wanted) break;
+  }
+  const double metered = std::max(1.0, static_cast<double>(level));
+  const double ratio = ae.target_grey / metered;
+  if (ratio <= ae.tolerance && ratio >= 1.0 / ae.tolerance) return;
+  const double brightness = exposure_s_ / spec_.exposure_s * analog_gain_;
+  const double wanted_brightness =
+      brightness * std::pow(ratio, 1.0 / std::max(1.0, ae.decay_frames));
+  // The exposure time first (it costs blur, not noise), then the gain.
+  const double exposure = std::clamp(wanted_brightness * spec_.exposure_s, ae.min_exposure_s,
+                                     std::max(ae.min_exposure_s, ae.max_exposure_s));
+  exposure_s_ = exposure;
+  analog_gain_ =
+      std::clamp(wanted_brightness * spec_.exposure_s / exposure, 1.0, std::max(1.0, ae.max_gain));
+}
 
 void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
                           const Vec3& angular_velocity_cam, double t_s, CameraFrame& frame) {
@@ -86,6 +115,11 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
   const double ambient = world_.ambient_light(t_s);
   frame.ambient = ambient;
   const double lamp = world_.spec().onboard_light;
+  frame.exposure_s = exposure_s_;
+  frame.analog_gain = analog_gain_;
+  const double scale = spec_.exposure_s > 0.0
+                           ? spec_.gain * exposure_s_ / spec_.exposure_s * analog_gain_
+                           : spec_.gain;
   const Vec3 up = Vec3::UnitZ();
   Gaussian gauss;
 
@@ -107,7 +141,7 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
         const double sky = 0.55 + 0.45 * std::max(0.0, hit.normal.dot(up));
         const double facing = std::max(0.0, -hit.normal.dot(dir_w));
         const double light = ambient * sky + lamp * facing / std::max(d * d, 0.25);
-        rad = static_cast<float>(spec_.gain * world_.albedo(hit) * light);
+        rad = static_cast<float>(scale * world_.albedo(hit) * light);
         const double z = d / len;
         if (z >= spec_.min_depth && z <= spec_.max_depth) {
           // SGM's error grows with the square of the depth: sigma_z = k z^2.
@@ -149,7 +183,7 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
   // at fx (x y wx - (1 + x^2) wy + y wz), fy ((1 + y^2) wx - x y wy - x wz), whatever the depth
   // (rotation only; the translation's flow over 10 ms is negligible). Over the exposure each
   // pixel integrates the sharp image along its flow segment, centred on mid-exposure.
-  const double T = spec_.exposure_s;
+  const double T = exposure_s_;
   const double wx = angular_velocity_cam.x(), wy = angular_velocity_cam.y(),
                wz = angular_velocity_cam.z();
   auto flow = [&](double xn, double yn, double& du, double& dv) {
@@ -178,11 +212,12 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
         }
         value = sum / samples;
       }
-      if (spec_.read_noise > 0.0) value += spec_.read_noise * gauss(rng_);
+      if (spec_.read_noise > 0.0) value += analog_gain_ * spec_.read_noise * gauss(rng_);
       frame.grey[k] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0)));
     }
   }
   frame.blur_px = blur;
+  adjust_exposure(frame);
 }
 
 }  // namespace legato::sim

@@ -99,16 +99,17 @@ PYEOF
 strip() { sed -E 's/"(wall_s|realtime_factor|ms_per_frame|ms_per_alignment)":[^,}]*//g' "$1"; }
 [ "$(strip "$tmp/r.json")" = "$(strip "$tmp/r2.json")" ] || fail "same seed gave other figures"
 
-# log1 is a night log: the simulated camera's frames are too dark for the VO (mean grey below
-# dark_mean_grey), and the JSON counts each failure under that reason.
+# log1 is a night log: the camera's auto exposure is at its limits (10 ms, gain 2), its frames are
+# dim and twice as noisy, and the VO fails on many of them for too few RANSAC inliers; the JSON
+# counts each failure under its reason.
 "$SIM" run --scenario log1 --duration 15 --imu fog --configs imu-lo-vo --camera-size 256x256 \
   --camera-rate 5 --json "$tmp/night.json" > /dev/null || fail "log1 run exited $?"
 "$PY" - "$tmp/night.json" <<'PYEOF' || fail "log1's failed frames by reason"
 import json, sys
 v = [r for r in json.load(open(sys.argv[1]))["runs"] if r["config"] == "imu-lo-vo"][0]["vo"]
-assert v["failed"] > 0.9 * v["frames"] > 0, v
+assert v["failed"] > 0.25 * v["frames"] > 0, v
 assert sum(v["failed_by"].values()) == v["failed"], v
-assert v["failed_by"]["dark"] > 0.9 * v["failed"], v
+assert v["failed_by"]["too_few_inliers"] > 0.5 * v["failed"], v
 PYEOF
 
 expect_error() {  # expect_error "message part" args...

@@ -1,5 +1,6 @@
 // The simulated Multisense SL camera (paper §III) against closed-form geometry: depth of the floor
-// plane, the SGM noise sigma_z = k z^2, determinism, motion blur and the lighting.
+// plane, the SGM noise sigma_z = k z^2, determinism, motion blur, the lighting and the auto
+// exposure.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -265,6 +266,84 @@ TEST(StereoCamera, DarkPhaseImagesAreDarker) {
   EXPECT_GT(valid(bright), 8000);
   EXPECT_LT(valid(darker), valid(bright) / 2);
   EXPECT_GE(valid(dark), valid(darker));
+}
+
+/// The grey level below which `fraction` of the pixels are.
+double percentile(const std::vector<std::uint8_t>& img, double fraction) {
+  std::vector<std::uint8_t> sorted = img;
+  std::sort(sorted.begin(), sorted.end());
+  const auto k = static_cast<std::size_t>(std::ceil(fraction * static_cast<double>(img.size())));
+  return sorted[std::min(sorted.size() - 1, k == 0 ? 0 : k - 1)];
+}
+
+TEST(StereoCamera, AutoExposureRaisesTheGainInTheDarkUpToItsLimit) {
+  WorldSpec night = industrial_arena();
+  night.onboard_light = 0.0;
+  const World w(night);
+  StereoCameraSpec s = small_spec();
+  StereoCameraSpec manual = s;
+  manual.auto_exposure.enabled = false;
+  StereoCamera cam(s, w), fixed(manual, w);
+  const Mat3 R = s.R_base_cam;
+  const Vec3 p = Vec3(0, 0, 0.6) + s.t_base_cam;
+  CameraFrame f, g;
+  cam.render(R, p, Vec3::Zero(), 800.0, f);
+  const double first = mean(f.grey);
+  EXPECT_EQ(f.exposure_s, s.exposure_s);
+  EXPECT_EQ(f.analog_gain, 1.0);
+  ASSERT_LT(percentile(f.grey, 0.85), 127.5 / 1.25);  // too dark: the camera must act
+  for (int k = 0; k < 12; ++k) cam.render(R, p, Vec3::Zero(), 800.0 + 0.1 * k, f);
+  fixed.render(R, p, Vec3::Zero(), 801.2, g);
+  // 10 ms is already the longest exposure: the gain goes to its limit, 2, and no further.
+  EXPECT_EQ(f.exposure_s, s.auto_exposure.max_exposure_s);
+  EXPECT_DOUBLE_EQ(f.analog_gain, s.auto_exposure.max_gain);
+  EXPECT_LT(percentile(f.grey, 0.85), 127.5 / 1.25);  // still dark: the limit, not the target
+  EXPECT_GT(mean(f.grey), 1.8 * first);
+  EXPECT_EQ(g.analog_gain, 1.0);
+  EXPECT_LT(mean(g.grey), 1.1 * first);
+}
+
+TEST(StereoCamera, AutoExposureShortensTheShutterInBrightLightAndBlursLess) {
+  const World lab(lab_arena());
+  StereoCameraSpec s = small_spec();
+  s.gain = 700.0;  // a scene three times brighter than the camera was set for
+  StereoCamera cam(s, lab);
+  const Mat3 R = look(0.0, 0.6);
+  const Vec3 p(0.5, 0.0, 1.0);
+  const Vec3 omega(0.0, 1.0, 0.0);
+  CameraFrame f;
+  cam.render(R, p, omega, 0.0, f);
+  const double first_blur = f.blur_px;
+  ASSERT_GT(percentile(f.grey, 0.85), 1.25 * 127.5);
+  for (int k = 0; k < 20; ++k) cam.render(R, p, omega, 0.1 * k, f);
+  const double metered = percentile(f.grey, 0.85);
+  std::printf("bright scene: exposure %.2f ms, gain %.2f, 85th percentile %.0f\n",
+              1e3 * f.exposure_s, f.analog_gain, metered);
+  EXPECT_LT(f.exposure_s, 0.6 * s.exposure_s);
+  EXPECT_EQ(f.analog_gain, 1.0);
+  EXPECT_GE(metered, 127.5 / 1.25 - 2.0);
+  EXPECT_LE(metered, 127.5 * 1.25 + 2.0);
+  // The blur is the image motion over the exposure: it shrinks with it.
+  EXPECT_NEAR(f.blur_px, first_blur * f.exposure_s / s.exposure_s, 1e-9 * first_blur);
+}
+
+TEST(StereoCamera, AutoExposureHoldsWithinItsToleranceAndChangesNoPixel) {
+  const World lab(lab_arena());
+  StereoCameraSpec s = small_spec();
+  StereoCameraSpec manual = s;
+  manual.auto_exposure.enabled = false;
+  StereoCamera cam(s, lab), fixed(manual, lab);
+  CameraFrame f, g;
+  for (int k = 0; k < 10; ++k) {
+    const Mat3 R = look(0.1 * k, 0.3);
+    cam.render(R, Vec3(0, 0, 1), Vec3(0, 0.2, 0), 0.1 * k, f);
+    fixed.render(R, Vec3(0, 0, 1), Vec3(0, 0.2, 0), 0.1 * k, g);
+    const double metered = percentile(f.grey, 0.85);
+    ASSERT_GT(metered, 127.5 / 1.25);
+    ASSERT_LT(metered, 127.5 * 1.25);
+    ASSERT_EQ(f.exposure_s, s.exposure_s);
+    ASSERT_EQ(f.grey, g.grey) << "frame " << k;
+  }
 }
 
 }  // namespace

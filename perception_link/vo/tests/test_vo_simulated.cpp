@@ -74,7 +74,8 @@ SequenceResult run_sequence(double seconds, Phase dark, Phase blur, Camera camer
   const long frame_every = std::lround(1000.0 / camera_of.rate_hz);
   sim::StereoCamera camera(spec, world);
   sim::StereoCameraSpec long_spec = spec;
-  long_spec.exposure_s = 0.04;
+  long_spec.exposure_s = 0.04;  // a manual low-light shutter: no auto exposure
+  long_spec.auto_exposure.enabled = false;
   long_spec.seed = spec.seed + 1;
   sim::StereoCamera long_camera(long_spec, world);
 
