@@ -157,7 +157,9 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
 
   // SGM finds no match where the image has no texture above the sensor noise (feature-less
   // concrete, dark phases): no depth where the sharp image's 3 x 3 contrast is below
-  // sgm_min_contrast grey levels.
+  // sgm_min_contrast grey levels. The analog gain amplifies the noise as much as the texture, so
+  // the threshold grows with it; a longer exposure gathers more light over the same noise.
+  const double min_contrast = spec_.sgm_min_contrast * analog_gain_;
   if (spec_.sgm_min_contrast > 0.0) {
     for (int v = 0; v < h; ++v) {
       for (int u = 0; u < w; ++u) {
@@ -174,7 +176,7 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
             hi = std::max(hi, r);
           }
         }
-        if (static_cast<double>(hi - lo) < spec_.sgm_min_contrast) frame.depth[k] = 0.0F;
+        if (static_cast<double>(hi - lo) < min_contrast) frame.depth[k] = 0.0F;
       }
     }
   }

@@ -100,7 +100,7 @@ strip() { sed -E 's/"(wall_s|realtime_factor|ms_per_frame|ms_per_alignment)":[^,
 [ "$(strip "$tmp/r.json")" = "$(strip "$tmp/r2.json")" ] || fail "same seed gave other figures"
 
 # log1 is a night log: the camera's auto exposure is at its limits (10 ms, gain 2), its frames are
-# dim and twice as noisy, and the VO fails on many of them for too few RANSAC inliers; the JSON
+# dim and twice as noisy, and the VO fails on many of them for too few inliers; the JSON
 # counts each failure under its reason.
 "$SIM" run --scenario log1 --duration 15 --imu fog --configs imu-lo-vo --camera-size 256x256 \
   --camera-rate 5 --json "$tmp/night.json" > /dev/null || fail "log1 run exited $?"

@@ -43,7 +43,7 @@ struct StereoCameraSpec {
   double depth_noise_k = 0.0064;             // sigma_z = k z^2 (SGM with 7 cm baseline)
   double min_depth = 0.4, max_depth = 15.0;  // m; outside: no depth (0)
   /// SGM needs texture: no depth where the noise-free image's 3 x 3 contrast (max - min) is
-  /// below this many grey levels (0: depth everywhere).
+  /// below this many grey levels, times the analog gain (0: depth everywhere).
   double sgm_min_contrast = 3.0;
   double read_noise = 2.0;  // grey levels, 1 sigma
   double gain = 230.0;      // grey level of albedo 1 under full light
