@@ -315,7 +315,12 @@ TEST(StereoCamera, AutoExposureShortensTheShutterInBrightLightAndBlursLess) {
   cam.render(R, p, omega, 0.0, f);
   const double first_blur = f.blur_px;
   ASSERT_GT(percentile(f.grey, 0.85), 1.25 * 127.5);
-  for (int k = 0; k < 20; ++k) cam.render(R, p, omega, 0.1 * k, f);
+  for (int k = 0; k < 20; ++k) {
+    const double next_exposure = cam.exposure_s(), next_gain = cam.analog_gain();
+    cam.render(R, p, omega, 0.1 * k, f);
+    ASSERT_EQ(f.exposure_s, next_exposure);  // what the camera said the next frame would get
+    ASSERT_EQ(f.analog_gain, next_gain);
+  }
   const double metered = percentile(f.grey, 0.85);
   std::printf("bright scene: exposure %.2f ms, gain %.2f, 85th percentile %.0f\n",
               1e3 * f.exposure_s, f.analog_gain, metered);
