@@ -64,9 +64,10 @@ TEST(ReceiveOrder, RaisesAStampBelowTheLastAndLowersOneAfterTheRead) {
 }
 
 // The vcan failure this guards against: 10,000 frames ~100 ns apart read in batches, the offset
-// re-read after each batch with +-1 us of jitter. Converted with the kept estimate and placed in
-// order, no stamp goes backwards and none is more than the first reading's error off.
-TEST(ReceiveOrder, BatchesReadWithAJitteryClockOffsetStayInOrder) {
+// re-read after each batch with +-1 us of jitter. The kept estimate alone keeps them in order
+// (re-reading the offset per batch, as SocketCanBus did, sends stamps back by up to 2 us), so
+// ReceiveOrder has nothing to move, and no stamp is more than the first reading's error off.
+TEST(RealtimeOffset, BatchesReadWithAJitteryClockOffsetStayInOrder) {
   const TimeNs true_offset = 1'700'000'000'000'000'000;
   RealtimeOffset o;
   ReceiveOrder order;
@@ -82,10 +83,11 @@ TEST(ReceiveOrder, BatchesReadWithAJitteryClockOffsetStayInOrder) {
     o.accept(true_offset + jitter(), 1'000);
     for (int k = 0; k < 32; ++k) {
       const TimeNs mono = 1'000'000 + batch * 3'300 + k * 100;
-      const TimeNs t = order.place(mono + true_offset - o.offset(), read_mono);
-      ASSERT_GE(t, last);
-      last = t;
-      worst = std::max(worst, t > mono ? t - mono : mono - t);
+      const TimeNs converted = mono + true_offset - o.offset();
+      ASSERT_GE(converted, last) << "batch " << batch << ", frame " << k;
+      ASSERT_EQ(order.place(converted, read_mono), converted);
+      last = converted;
+      worst = std::max(worst, converted > mono ? converted - mono : mono - converted);
     }
   }
   EXPECT_LE(worst, 1'000);
