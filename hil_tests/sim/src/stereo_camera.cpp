@@ -72,6 +72,10 @@ StereoCameraSpec::StereoCameraSpec() {
 StereoCamera::StereoCamera(const StereoCameraSpec& spec, const World& world)
     : spec_(spec), world_(world), rng_(spec.seed), exposure_s_(spec.exposure_s) {}
 
+double StereoCamera::brightness() const {
+  return spec_.exposure_s > 0.0 ? exposure_s_ / spec_.exposure_s * analog_gain_ : 1.0;
+}
+
 void StereoCamera::adjust_exposure(const CameraFrame& frame) {
   const AutoExposureSpec& ae = spec_.auto_exposure;
   if (!ae.enabled || frame.grey.empty() || spec_.exposure_s <= 0.0) return;
@@ -89,9 +93,8 @@ void StereoCamera::adjust_exposure(const CameraFrame& frame) {
   const double metered = std::max(1.0, static_cast<double>(level));
   const double ratio = ae.target_grey / metered;
   if (ratio <= ae.tolerance && ratio >= 1.0 / ae.tolerance) return;
-  const double brightness = exposure_s_ / spec_.exposure_s * analog_gain_;
   const double wanted_brightness =
-      brightness * std::pow(ratio, 1.0 / std::max(1.0, ae.decay_frames));
+      brightness() * std::pow(ratio, 1.0 / std::max(1.0, ae.decay_frames));
   // The exposure time first (it costs blur, not noise), then the gain.
   const double exposure = std::clamp(wanted_brightness * spec_.exposure_s, ae.min_exposure_s,
                                      std::max(ae.min_exposure_s, ae.max_exposure_s));
@@ -117,9 +120,7 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
   const double lamp = world_.spec().onboard_light;
   frame.exposure_s = exposure_s_;
   frame.analog_gain = analog_gain_;
-  const double scale = spec_.exposure_s > 0.0
-                           ? spec_.gain * exposure_s_ / spec_.exposure_s * analog_gain_
-                           : spec_.gain;
+  const double scale = spec_.gain * brightness();
   const Vec3 up = Vec3::UnitZ();
   Gaussian gauss;
 

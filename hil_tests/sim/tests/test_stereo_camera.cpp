@@ -291,13 +291,15 @@ TEST(StereoCamera, AutoExposureRaisesTheGainInTheDarkUpToItsLimit) {
   const double first = mean(f.grey);
   EXPECT_EQ(f.exposure_s, s.exposure_s);
   EXPECT_EQ(f.analog_gain, 1.0);
-  ASSERT_LT(percentile(f.grey, 0.85), 127.5 / 1.25);  // too dark: the camera must act
+  const AutoExposureSpec& ae = s.auto_exposure;
+  ASSERT_LT(percentile(f.grey, ae.metered_fraction), ae.target_grey / ae.tolerance);  // too dark
   for (int k = 0; k < 12; ++k) cam.render(R, p, Vec3::Zero(), 800.0 + 0.1 * k, f);
   fixed.render(R, p, Vec3::Zero(), 801.2, g);
   // 10 ms is already the longest exposure: the gain goes to its limit, 2, and no further.
   EXPECT_EQ(f.exposure_s, s.auto_exposure.max_exposure_s);
   EXPECT_DOUBLE_EQ(f.analog_gain, s.auto_exposure.max_gain);
-  EXPECT_LT(percentile(f.grey, 0.85), 127.5 / 1.25);  // still dark: the limit, not the target
+  // Still dark: the limit, not the target.
+  EXPECT_LT(percentile(f.grey, ae.metered_fraction), ae.target_grey / ae.tolerance);
   EXPECT_GT(mean(f.grey), 1.8 * first);
   EXPECT_EQ(g.analog_gain, 1.0);
   EXPECT_LT(mean(g.grey), 1.1 * first);
@@ -314,20 +316,21 @@ TEST(StereoCamera, AutoExposureShortensTheShutterInBrightLightAndBlursLess) {
   CameraFrame f;
   cam.render(R, p, omega, 0.0, f);
   const double first_blur = f.blur_px;
-  ASSERT_GT(percentile(f.grey, 0.85), 1.25 * 127.5);
+  const AutoExposureSpec& ae = s.auto_exposure;
+  ASSERT_GT(percentile(f.grey, ae.metered_fraction), ae.tolerance * ae.target_grey);
   for (int k = 0; k < 20; ++k) {
     const double next_exposure = cam.exposure_s(), next_gain = cam.analog_gain();
     cam.render(R, p, omega, 0.1 * k, f);
     ASSERT_EQ(f.exposure_s, next_exposure);  // what the camera said the next frame would get
     ASSERT_EQ(f.analog_gain, next_gain);
   }
-  const double metered = percentile(f.grey, 0.85);
+  const double metered = percentile(f.grey, ae.metered_fraction);
   std::printf("bright scene: exposure %.2f ms, gain %.2f, 85th percentile %.0f\n",
               1e3 * f.exposure_s, f.analog_gain, metered);
   EXPECT_LT(f.exposure_s, 0.6 * s.exposure_s);
   EXPECT_EQ(f.analog_gain, 1.0);
-  EXPECT_GE(metered, 127.5 / 1.25 - 2.0);
-  EXPECT_LE(metered, 127.5 * 1.25 + 2.0);
+  EXPECT_GE(metered, ae.target_grey / ae.tolerance - 2.0);
+  EXPECT_LE(metered, ae.target_grey * ae.tolerance + 2.0);
   // The blur is the image motion over the exposure: it shrinks with it.
   EXPECT_NEAR(f.blur_px, first_blur * f.exposure_s / s.exposure_s, 1e-9 * first_blur);
 }
@@ -343,9 +346,10 @@ TEST(StereoCamera, AutoExposureHoldsWithinItsToleranceAndChangesNoPixel) {
     const Mat3 R = look(0.1 * k, 0.3);
     cam.render(R, Vec3(0, 0, 1), Vec3(0, 0.2, 0), 0.1 * k, f);
     fixed.render(R, Vec3(0, 0, 1), Vec3(0, 0.2, 0), 0.1 * k, g);
-    const double metered = percentile(f.grey, 0.85);
-    ASSERT_GT(metered, 127.5 / 1.25);
-    ASSERT_LT(metered, 127.5 * 1.25);
+    const AutoExposureSpec& ae = s.auto_exposure;
+    const double metered = percentile(f.grey, ae.metered_fraction);
+    ASSERT_GT(metered, ae.target_grey / ae.tolerance);
+    ASSERT_LT(metered, ae.target_grey * ae.tolerance);
     ASSERT_EQ(f.exposure_s, s.exposure_s);
     ASSERT_EQ(f.grey, g.grey) << "frame " << k;
   }

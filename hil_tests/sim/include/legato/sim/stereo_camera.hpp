@@ -89,6 +89,8 @@ class StereoCamera {
   [[nodiscard]] double analog_gain() const { return analog_gain_; }
 
  private:
+  /// Exposure / spec.exposure_s x analog gain (1 without an exposure time).
+  [[nodiscard]] double brightness() const;
   /// Meters `frame` and sets the next frame's exposure and gain (AutoExposureSpec).
   void adjust_exposure(const CameraFrame& frame);
 
