@@ -137,12 +137,27 @@ void StereoCamera::render(const Mat3& R_w_cam, const Vec3& p_w_cam,
       const double len = std::sqrt(xn * xn + yn * yn + 1.0);
       const Vec3 dir_w = R_w_cam * Vec3(xn / len, yn / len, 1.0 / len);
       float rad = 0.0F, depth = 0.0F;
+      // The pixel's footprint: where the ray of the next pixel (dir + step, in the world) meets
+      // the plane of the hit, less the hit. Zero at grazing incidence (a point sample).
+      const auto pixel_step = [&](const Vec3& step) -> Vec3 {
+        const Vec3 ray = R_w_cam * Vec3(xn, yn, 1.0) + step;
+        const double across = hit.normal.dot(ray);
+        if (std::abs(across) < 1e-6) return Vec3::Zero();
+        const double along = hit.normal.dot(hit.point - p_w_cam) / across;
+        if (!(along > 0.0) || !std::isfinite(along)) return Vec3::Zero();
+        const Vec3 offset = p_w_cam + along * ray - hit.point;
+        return offset.norm() < 1.0 ? offset : Vec3::Zero();
+      };
       if (world_.raycast(p_w_cam, dir_w, kMaxRayRange, hit)) {
         const double d = hit.distance;
         const double sky = 0.55 + 0.45 * std::max(0.0, hit.normal.dot(up));
         const double facing = std::max(0.0, -hit.normal.dot(dir_w));
         const double light = ambient * sky + lamp * facing / std::max(d * d, 0.25);
-        rad = static_cast<float>(scale * world_.albedo(hit) * light);
+        rad = static_cast<float>(
+            scale *
+            world_.albedo(hit, pixel_step(R_w_cam * Vec3(1.0 / spec_.fx, 0.0, 0.0)),
+                          pixel_step(R_w_cam * Vec3(0.0, 1.0 / spec_.fy, 0.0))) *
+            light);
         const double z = d / len;
         if (z >= spec_.min_depth && z <= spec_.max_depth) {
           // SGM's error grows with the square of the depth: sigma_z = k z^2.

@@ -316,17 +316,40 @@ bool World::raycast(const Vec3& origin, const Vec3& dir_in, double max_range, Ra
   return true;
 }
 
-double World::albedo(const RayHit& hit) const {
+namespace {
+
+/// Share of [x - w / 2, x + w / 2] covered by lines [k period, k period + width), k integer: a
+/// box filter of the line pattern, exact (its integral F over the period); w = 0 gives 0 or 1.
+double line_coverage(double x, double w, double period, double width) {
+  if (w <= 1e-9) return std::fmod(x, period) < width ? 1.0 : 0.0;
+  const auto integral = [&](double y) {
+    const double k = std::floor(y / period);
+    return k * width + std::min(y - k * period, width);
+  };
+  return std::clamp((integral(x + 0.5 * w) - integral(x - 0.5 * w)) / w, 0.0, 1.0);
+}
+
+}  // namespace
+
+double World::albedo(const RayHit& hit, const Vec3& pixel_du, const Vec3& pixel_dv) const {
   const Vec3& p = hit.point;
-  // Coordinates in the surface's plane.
-  double u = p.x(), v = p.y();
+  // Coordinates in the surface's plane, and the pixel's extent along each of them.
+  int iu = 0, iv = 1;
   if (std::abs(hit.normal.x()) > 0.7) {
-    u = p.y();
-    v = p.z();
+    iu = 1;
+    iv = 2;
   } else if (std::abs(hit.normal.y()) > 0.7) {
-    u = p.x();
-    v = p.z();
+    iv = 2;
   }
+  const double u = p(iu), v = p(iv);
+  const double wu = std::abs(pixel_du(iu)) + std::abs(pixel_dv(iu));
+  const double wv = std::abs(pixel_du(iv)) + std::abs(pixel_dv(iv));
+  // Two crossing sets of lines: the share of the footprint on either.
+  const auto grid_coverage = [&](double shift_u, double period_u, double period_v, double width) {
+    const double cu = line_coverage(u + shift_u + 1000.0, wu, period_u, width);
+    const double cv = line_coverage(v + 1000.0, wv, period_v, width);
+    return cu + cv - cu * cv;
+  };
   switch (hit.texture) {
     case Texture::kConcrete:
       return 0.55 + 0.05 * (value_noise(u / 0.02, v / 0.02, 1) - 0.5) +
@@ -338,12 +361,14 @@ double World::albedo(const RayHit& hit) const {
              0.2 * (value_noise(u / 0.4, v / 0.4, 4) - 0.5);
     }
     case Texture::kBrick: {
+      // Bricks of 0.2 x 0.075 m, every other row shifted by half a brick, in 1 cm of mortar.
       const double row = std::floor(v / 0.075);
       const double shift = std::fmod(row, 2.0) * 0.1;
-      const double bu = std::fmod(u + shift + 1000.0, 0.2), bv = std::fmod(v + 1000.0, 0.075);
-      if (bu < 0.01 || bv < 0.01) return 0.8;  // mortar
-      return 0.3 + 0.25 * lattice(static_cast<std::int64_t>(std::floor((u + shift) / 0.2)),
-                                  static_cast<std::int64_t>(row), 5);
+      const double mortar = grid_coverage(shift, 0.2, 0.075, 0.01);
+      const double brick =
+          0.3 + 0.25 * lattice(static_cast<std::int64_t>(std::floor((u + shift) / 0.2)),
+                               static_cast<std::int64_t>(row), 5);
+      return mortar * 0.8 + (1.0 - mortar) * brick;
     }
     case Texture::kPoster:
       return std::clamp(0.5 + 1.2 * (value_noise(u / 0.12, v / 0.12, 6) - 0.5) +
@@ -354,9 +379,10 @@ double World::albedo(const RayHit& hit) const {
     case Texture::kRock:
       return std::clamp(0.45 + 0.9 * (value_noise(u / 0.05, v / 0.05, 9) - 0.5), 0.05, 0.95);
     case Texture::kMetal: {
-      const double gu = std::fmod(u + 1000.0, 0.5), gv = std::fmod(v + 1000.0, 0.5);
-      if (gu < 0.015 || gv < 0.015) return 0.15;
-      return 0.5 + 0.1 * (value_noise(u / 0.1, v / 0.1, 10) - 0.5);
+      // Plates of 0.5 m between rivet rows 1.5 cm wide.
+      const double rivets = grid_coverage(0.0, 0.5, 0.5, 0.015);
+      const double plate = 0.5 + 0.1 * (value_noise(u / 0.1, v / 0.1, 10) - 0.5);
+      return rivets * 0.15 + (1.0 - rivets) * plate;
     }
     case Texture::kCeiling:
       return 0.25;

@@ -178,6 +178,39 @@ TEST(World, AlbedoIsInUnitRangeAndTextured) {
   }
 }
 
+TEST(World, ThinLinesAreAveragedOverAPixelFootprint) {
+  const World w(industrial_arena());
+  // A brick wall facing -y (texture coordinates u = x, v = z): a vertical mortar joint (1 cm)
+  // starts every 0.2 m along x in the rows with no shift, z in [0.01, 0.075) of the first row.
+  RayHit hit;
+  hit.texture = Texture::kBrick;
+  hit.normal = Vec3(0.0, -1.0, 0.0);
+  hit.point = Vec3(0.405, 2.0, 0.04);  // in the middle of the joint at x = 0.4
+  EXPECT_DOUBLE_EQ(w.albedo(hit), 0.8);
+  RayHit brick = hit;
+  brick.point.x() = 0.45;  // the brick to the right of the joint, same row
+  const double b = w.albedo(brick);
+  EXPECT_LT(b, 0.56);
+  // A footprint 4 cm wide along x: a quarter of it on the joint, the rest on the brick whose
+  // index the centre falls in (the joint belongs to the brick it starts).
+  const Vec3 du(0.04, 0.0, 0.0), dv = Vec3::Zero();
+  EXPECT_NEAR(w.albedo(hit, du, dv), 0.25 * 0.8 + 0.75 * b, 1e-12);
+  // Centred on the brick, 2 cm from the joint: none of a 4 cm footprint reaches it.
+  EXPECT_DOUBLE_EQ(w.albedo(brick, du, dv), b);
+  // Metal: rivet rows of 1.5 cm every 0.5 m, both ways. On a crossing, a 6 cm square footprint
+  // covers 1 - (1 - 1/4)^2 of rows.
+  RayHit metal;
+  metal.texture = Texture::kMetal;
+  metal.normal = Vec3::UnitZ();  // a floor plate: u = x, v = y
+  metal.point = Vec3(1.0075, 0.5075, 0.0);
+  EXPECT_DOUBLE_EQ(w.albedo(metal), 0.15);
+  const Vec3 fu(0.06, 0.0, 0.0), fv(0.0, 0.06, 0.0);
+  const double covered = 1.0 - 0.75 * 0.75;
+  const double a = w.albedo(metal, fu, fv);
+  EXPECT_GT(a, covered * 0.15 + (1.0 - covered) * 0.45 - 1e-9);
+  EXPECT_LT(a, covered * 0.15 + (1.0 - covered) * 0.55 + 1e-9);
+}
+
 TEST(World, IndustrialLightingGoesFromBrightToDark) {
   const World w(industrial_arena());
   EXPECT_DOUBLE_EQ(w.ambient_light(0.0), 1.0);

@@ -99,8 +99,12 @@ class World {
   /// Nearest surface along origin + s dir, s in (0, max_range]; dir need not be unit length
   /// (distance is along the unit direction). Returns false when nothing is hit.
   bool raycast(const Vec3& origin, const Vec3& dir, double max_range, RayHit& hit) const;
-  /// Albedo in [0, 1] of the surface at a hit.
-  [[nodiscard]] double albedo(const RayHit& hit) const;
+  /// Albedo in [0, 1] of the surface at a hit. pixel_du, pixel_dv: how far the hit moves on the
+  /// surface from one pixel to the next along the image's rows and columns (a camera's pixel
+  /// footprint). The thin lines of the brick and metal textures (mortar, rivet rows) are averaged
+  /// over that footprint, as a pixel integrates the light; zero footprints give the point value.
+  [[nodiscard]] double albedo(const RayHit& hit, const Vec3& pixel_du = Vec3::Zero(),
+                              const Vec3& pixel_dv = Vec3::Zero()) const;
   /// Ambient light level in [0, 1] at time t (s since the start of the run).
   [[nodiscard]] double ambient_light(double t) const;
   [[nodiscard]] const WorldSpec& spec() const { return spec_; }
