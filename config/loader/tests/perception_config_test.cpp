@@ -50,6 +50,10 @@ TEST(PerceptionConfig, DefaultsWithoutSections) {
   EXPECT_EQ(d.link.source_id, 7);
   EXPECT_FALSE(d.depth_noise_from_source);
   EXPECT_DOUBLE_EQ(d.vo.depth_noise_k, 0.01);
+  EXPECT_DOUBLE_EQ(c.vo.min_corner_eigen_ratio, vo::VoParams{}.min_corner_eigen_ratio);
+  const PerceptionConfig e =
+      load_perception_config_from_string("vo: {min_corner_eigen_ratio: 0.25}\n", "p");
+  EXPECT_DOUBLE_EQ(e.vo.min_corner_eigen_ratio, 0.25);
 }
 
 TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
@@ -99,6 +103,9 @@ TEST(PerceptionConfig, MistakesNameTheirLineAndKey) {
             std::string::npos)
       << load_error("vo:\n  min_inliers: 200\n");
   EXPECT_NE(load_error("vo:\n  fast: 3\n").find("p.yaml:2"), std::string::npos);
+  EXPECT_NE(load_error("vo:\n  min_corner_eigen_ratio: 1.5\n").find("vo.min_corner_eigen_ratio"),
+            std::string::npos)
+      << load_error("vo:\n  min_corner_eigen_ratio: 1.5\n");
   EXPECT_NE(load_error("camera_in_base: {xyz: [0, 0]}\n").find("camera_in_base"),
             std::string::npos);
   EXPECT_NE(load_error("link:\n  enabled: true\n").find("link.peer_address"), std::string::npos)

@@ -29,6 +29,28 @@ int patch_sad(const std::array<std::int16_t, kPatchArea>& a,
   return sad;
 }
 
+double corner_eigen_ratio(const cv::Mat& image, int x, int y) {
+  // Structure tensor of the patch from central differences (the caller keeps the patch and its
+  // one-pixel ring inside the image).
+  double sxx = 0.0, syy = 0.0, sxy = 0.0;
+  for (int r = -kPatchHalf; r <= kPatchHalf; ++r) {
+    const std::uint8_t* up = image.ptr<std::uint8_t>(y + r - 1);
+    const std::uint8_t* row = image.ptr<std::uint8_t>(y + r);
+    const std::uint8_t* down = image.ptr<std::uint8_t>(y + r + 1);
+    for (int c = x - kPatchHalf; c <= x + kPatchHalf; ++c) {
+      const double gx = 0.5 * (row[c + 1] - row[c - 1]);
+      const double gy = 0.5 * (down[c] - up[c]);
+      sxx += gx * gx;
+      syy += gy * gy;
+      sxy += gx * gy;
+    }
+  }
+  const double half_trace = 0.5 * (sxx + syy);
+  const double spread = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
+  const double largest = half_trace + spread;
+  return largest > 0.0 ? (half_trace - spread) / largest : 0.0;
+}
+
 FeatureDetector::FeatureDetector(const PinholeCamera& camera, const VoParams& params)
     : camera_(camera), params_(params), threshold_(params.fast_threshold_initial) {}
 
@@ -105,6 +127,7 @@ void FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& depth, FrameFea
         f.level = l;
         f.x = static_cast<int>(std::lround(k.pt.x));
         f.y = static_cast<int>(std::lround(k.pt.y));
+        if (corner_eigen_ratio(img, f.x, f.y) < params_.min_corner_eigen_ratio) continue;
         // cv::pyrDown centres pixel x of level l + 1 on pixel 2x of level l.
         f.uv = Eigen::Vector2d(f.x * scale, f.y * scale);
         double z = 0.0, sigma = 0.0;

@@ -60,6 +60,63 @@ TEST(FeatureMatching, MatchesAShiftedImageToSubPixel) {
   EXPECT_LT(ey[ey.size() / 2], 0.3);
 }
 
+/// Straight bright lines over a faint texture, 512 x 512: a horizontal and a vertical line that
+/// cross, a slanted one, and a filled square whose four corners are corners.
+cv::Mat lines_and_a_square() {
+  cv::Mat faint;
+  cv::normalize(texture(11), faint, 30, 50, cv::NORM_MINMAX);
+  cv::Mat img;
+  faint.convertTo(img, CV_8U);
+  cv::line(img, cv::Point(30, 100), cv::Point(480, 100), cv::Scalar(200), 3);
+  cv::line(img, cv::Point(60, 30), cv::Point(60, 480), cv::Scalar(200), 3);
+  cv::line(img, cv::Point(100, 450), cv::Point(480, 400), cv::Scalar(200), 1);
+  cv::rectangle(img, cv::Point(250, 170), cv::Point(330, 250), cv::Scalar(220), cv::FILLED);
+  return img;
+}
+
+TEST(FeatureDetection, CornerEigenRatioTellsCornersFromEdges) {
+  const cv::Mat img = lines_and_a_square();
+  EXPECT_LT(corner_eigen_ratio(img, 250, 100), 0.02);  // on the horizontal line
+  EXPECT_LT(corner_eigen_ratio(img, 60, 250), 0.02);   // on the vertical one
+  EXPECT_GT(corner_eigen_ratio(img, 250, 170), 0.5);   // the square's corner
+  EXPECT_GT(corner_eigen_ratio(img, 330, 250), 0.5);
+  // A blurred random texture is a corner in every direction.
+  cv::Mat tex;
+  texture(7).convertTo(tex, CV_8U);
+  EXPECT_GT(corner_eigen_ratio(tex, 300, 300), 0.2);
+}
+
+TEST(FeatureDetection, KeepsNoFeatureOnAStraightEdge) {
+  // FAST fires along a slanted line (its pixel steps): a match there cannot be placed along the
+  // line, and an edge along the image motion is then measured short. The line's ends and the
+  // crossing of the other two are corners and stay.
+  const cv::Mat img = lines_and_a_square();
+  const Eigen::Vector2d a(100, 450), b(480, 400);
+  const Eigen::Vector2d along = (b - a).normalized();
+  int on_edge = 0, on_square = 0;
+  for (const double min_ratio : {0.0, 0.1}) {
+    VoParams p;
+    p.min_corner_eigen_ratio = min_ratio;
+    FeatureDetector det(kCam, p);
+    FrameFeatures f;
+    det.detect(img, flat_depth(), f);
+    on_edge = 0;
+    on_square = 0;
+    for (const Feature& x : f.features) {
+      const Eigen::Vector2d r = x.uv - a;
+      const double s = r.dot(along);
+      const double off = (r - s * along).norm();
+      if (off < 6.0 && s > 16.0 && s < (b - a).norm() - 16.0) ++on_edge;
+      if (x.uv.x() > 240 && x.uv.x() < 340 && x.uv.y() > 160 && x.uv.y() < 260) ++on_square;
+    }
+    if (min_ratio == 0.0) {
+      EXPECT_GT(on_edge, 5) << "without the test FAST keeps the slanted line's steps";
+    }
+  }
+  EXPECT_EQ(on_edge, 0);
+  EXPECT_GE(on_square, 4);
+}
+
 TEST(VisualOdometry, TracksASidewaysMotion) {
   const cv::Mat tex = texture(9);
   VoParams p;

@@ -13,11 +13,16 @@
 #include <vector>
 
 #include "legato/config/load_config.hpp"
+#include "legato/sim/base_motion.hpp"
 #include "legato/sim/camera_rig.hpp"
 #include "legato/sim/robot_simulator.hpp"
 #include "legato/sim/scenarios.hpp"
 #include "legato/sim/standing_pose.hpp"
 #include "legato/sim/world.hpp"
+#include "legato/vo/feature_matcher.hpp"
+#include "legato/vo/frame_features.hpp"
+#include "legato/vo/inlier_clique.hpp"
+#include "legato/vo/motion_estimator.hpp"
 #include "legato/vo/visual_odometry.hpp"
 
 namespace legato::vo {
@@ -208,6 +213,8 @@ TEST(VoSimulated, KeepsItsKeyFrameOnACrawlAtLowResolution) {
   // below 120 inliers, so at every frame (286 key frames of 300): the windows chained steps of a
   // fraction of a pixel, with a median error of 19.5 mm on 7 cm and 8.3 % of the path along
   // the motion. Kept while it tracks, the key spans the window: 25 key frames, 6.4 mm, -5.0 %.
+  // With the corner test (no FAST corner on an edge: MeasuresAStepToScaleAtLowResolution) 24 key
+  // frames, 4.3 mm, -0.83 %.
   const SequenceResult r = run_sequence(60.0, Phase{}, Phase{}, Camera{256, 5.0}, "log2");
   std::printf("frames %llu, measurements %llu, key frames %llu\n",
               static_cast<unsigned long long>(r.counters.frames),
@@ -231,7 +238,93 @@ TEST(VoSimulated, KeepsItsKeyFrameOnACrawlAtLowResolution) {
   std::printf("median window error %.1f mm; along the motion %.2f %% of %.2f m\n", 1e3 * median,
               100.0 * along / path, path);
   EXPECT_LT(median, 0.008);
-  EXPECT_LT(std::abs(along), 0.06 * path);
+  EXPECT_LT(std::abs(along), 0.025 * path);
+}
+
+/// The key-to-current motion the VO measures between two frames of log4's industrial area at
+/// 256 x 256, the second taken `step_m` along the base's axis `axis` (0 forward, 1 left) from
+/// the first, at 40 poses along the log; the median of measured / true along the step.
+double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio) {
+  const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
+  sim::Scenario sc;
+  EXPECT_TRUE(sim::make_scenario("log4", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
+  const sim::World world(sc.world);
+  sc.motion.world = &world;
+  const sim::BaseMotion motion(sc.motion);
+  sim::StereoCameraSpec spec = sim::camera_spec_for_size(256, 256, 5.0);
+  spec.auto_exposure.enabled = false;
+  const PinholeCamera cam{spec.width, spec.height, spec.fx, spec.fy, spec.cx, spec.cy};
+  VoParams params;
+  params.depth_noise_k = spec.depth_noise_k;
+  params.min_corner_eigen_ratio = min_corner_eigen_ratio;
+  std::vector<double> ratios;
+  for (int k = 0; k < 40; ++k) {
+    const double t = 20.0 + 7.0 * k;
+    const sim::BasePose bp = motion.pose(t);
+    const Eigen::Matrix3d R_w_cam = bp.rotation * spec.R_base_cam;
+    const Eigen::Vector3d p_key = bp.position + bp.rotation * spec.t_base_cam;
+    const Eigen::Vector3d p_cur = p_key + step_m * bp.rotation.col(axis);
+    sim::StereoCameraSpec spec_cur = spec;
+    spec_cur.seed = spec.seed + 1;  // the noise of another frame
+    sim::StereoCamera cam_key(spec, world), cam_cur(spec_cur, world);
+    sim::CameraFrame fk, fc;
+    cam_key.render(R_w_cam, p_key, Eigen::Vector3d::Zero(), t, fk);
+    cam_cur.render(R_w_cam, p_cur, Eigen::Vector3d::Zero(), t, fc);
+    const cv::Mat gk(256, 256, CV_8UC1, fk.grey.data()), dk(256, 256, CV_32FC1, fk.depth.data());
+    const cv::Mat gc(256, 256, CV_8UC1, fc.grey.data()), dc(256, 256, CV_32FC1, fc.depth.data());
+    FeatureDetector det(cam, params);
+    FrameFeatures key, cur;
+    for (int i = 0; i < 6; ++i) det.detect(gk, dk, key);  // the FAST threshold settles
+    FeatureDetector det_cur = det;
+    det_cur.detect(gc, dc, cur);
+    const Eigen::Vector3d t_true = R_w_cam.transpose() * (p_cur - p_key);
+    std::vector<FeatureMatch> matches;
+    match_features(key, cur, cam, Eigen::Matrix3d::Identity(), t_true, params.search_radius_px,
+                   params.max_patch_sad, matches);
+    std::vector<CliqueInput> clique_in;
+    for (const FeatureMatch& m : matches) {
+      const Feature& a = key.features[static_cast<std::size_t>(m.ref)];
+      const Feature& b = cur.features[static_cast<std::size_t>(m.cur)];
+      clique_in.push_back({a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)});
+    }
+    std::vector<Correspondence> corr;
+    for (const int i : maximal_consistent_clique(clique_in, params.clique_tolerance_m)) {
+      const FeatureMatch& m = matches[static_cast<std::size_t>(i)];
+      const Feature& a = key.features[static_cast<std::size_t>(m.ref)];
+      const Feature& b = cur.features[static_cast<std::size_t>(m.cur)];
+      Correspondence c;
+      c.p_ref = a.point;
+      c.p_cur = cam.back_project(m.uv_cur.x(), m.uv_cur.y(), b.point.z());
+      c.uv_ref = a.uv;
+      c.uv_cur = m.uv_cur;
+      c.level = a.level;
+      c.depth_sigma_rel = a.depth_sigma / a.point.z();
+      c.sigma_z_ref = a.depth_sigma;
+      c.sigma_z_cur = b.depth_sigma;
+      corr.push_back(c);
+    }
+    const MotionEstimate e = estimate_motion(corr, cam, params);
+    if (e.ok) ratios.push_back(e.T_ref_cur.t.dot(t_true.normalized()) / t_true.norm());
+  }
+  EXPECT_GE(ratios.size(), 36U);
+  if (ratios.empty()) return 0.0;
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2),
+                   ratios.end());
+  return ratios[ratios.size() / 2];
+}
+
+TEST(VoSimulated, MeasuresAStepToScaleAtLowResolution) {
+  // Forward, the image moves away from the point ahead: along the walls' mortar and the ramp's
+  // rivet rows, which point there too. FAST corners on such an edge cannot be placed along it,
+  // and their matches stay behind. Without the corner test (min_corner_eigen_ratio 0) a 2 cm
+  // forward step came out 1.5 % short (median 0.9846).
+  const double min_ratio = VoParams{}.min_corner_eigen_ratio;
+  const double forward = median_step_ratio(0, 0.02, min_ratio);
+  const double sideways = median_step_ratio(1, 0.02, min_ratio);
+  std::printf("measured / true along a 2 cm step: forward %.4f, sideways %.4f\n", forward,
+              sideways);
+  EXPECT_NEAR(forward, 1.0, 0.01);
+  EXPECT_NEAR(sideways, 1.0, 0.01);
 }
 
 }  // namespace

@@ -36,6 +36,10 @@ struct FrameFeatures {
 /// Patch descriptor of the level image at (x, y): 9 x 9 grey levels minus their mean. The caller
 /// keeps (x, y) at least kPatchHalf from the border.
 void extract_patch(const cv::Mat& image, int x, int y, std::array<std::int16_t, kPatchArea>& out);
+/// The smaller over the larger eigenvalue of the gradient structure tensor of the 9 x 9 patch at
+/// (x, y): near 0 on an edge (the match slides along it), 1 where the texture is the same in
+/// every direction. The caller keeps (x, y) at least kPatchHalf + 1 from the border.
+double corner_eigen_ratio(const cv::Mat& image, int x, int y);
 int patch_sad(const std::array<std::int16_t, kPatchArea>& a,
               const std::array<std::int16_t, kPatchArea>& b);
 
