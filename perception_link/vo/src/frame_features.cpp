@@ -127,7 +127,10 @@ void FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& depth, FrameFea
         f.level = l;
         f.x = static_cast<int>(std::lround(k.pt.x));
         f.y = static_cast<int>(std::lround(k.pt.y));
-        if (corner_eigen_ratio(img, f.x, f.y) < params_.min_corner_eigen_ratio) continue;
+        if (params_.min_corner_eigen_ratio > 0.0 &&
+            corner_eigen_ratio(img, f.x, f.y) < params_.min_corner_eigen_ratio) {
+          continue;
+        }
         // cv::pyrDown centres pixel x of level l + 1 on pixel 2x of level l.
         f.uv = Eigen::Vector2d(f.x * scale, f.y * scale);
         double z = 0.0, sigma = 0.0;

@@ -213,8 +213,7 @@ TEST(VoSimulated, KeepsItsKeyFrameOnACrawlAtLowResolution) {
   // below 120 inliers, so at every frame (286 key frames of 300): the windows chained steps of a
   // fraction of a pixel, with a median error of 19.5 mm on 7 cm and 8.3 % of the path along
   // the motion. Kept while it tracks, the key spans the window: 25 key frames, 6.4 mm, -5.0 %.
-  // With the corner test (no FAST corner on an edge: MeasuresAStepToScaleAtLowResolution) 24 key
-  // frames, 4.3 mm, -0.83 %.
+  // With the camera's thin lines averaged over each pixel (docs/simulator.md): 4.7 mm, -0.92 %.
   const SequenceResult r = run_sequence(60.0, Phase{}, Phase{}, Camera{256, 5.0}, "log2");
   std::printf("frames %llu, measurements %llu, key frames %llu\n",
               static_cast<unsigned long long>(r.counters.frames),
@@ -316,15 +315,19 @@ double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio)
 TEST(VoSimulated, MeasuresAStepToScaleAtLowResolution) {
   // Forward, the image moves away from the point ahead: along the walls' mortar and the ramp's
   // rivet rows, which point there too. FAST corners on such an edge cannot be placed along it,
-  // and their matches stay behind. Without the corner test (min_corner_eigen_ratio 0) a 2 cm
-  // forward step came out 1.5 % short (median 0.9846).
-  const double min_ratio = VoParams{}.min_corner_eigen_ratio;
-  const double forward = median_step_ratio(0, 0.02, min_ratio);
-  const double sideways = median_step_ratio(1, 0.02, min_ratio);
-  std::printf("measured / true along a 2 cm step: forward %.4f, sideways %.4f\n", forward,
-              sideways);
+  // and their matches stay behind: without the corner test (min_corner_eigen_ratio 0, the
+  // default) a 2 cm forward step is measured 1.5 % short (median 0.9846). The
+  // corner test drops them.
+  const double forward = median_step_ratio(0, 0.02, 0.1);
+  const double sideways = median_step_ratio(1, 0.02, 0.1);
+  const double forward_without = median_step_ratio(0, 0.02, 0.0);
+  std::printf(
+      "measured / true along a 2 cm step with the corner test: forward %.4f, sideways %.4f; "
+      "forward without it %.4f\n",
+      forward, sideways, forward_without);
   EXPECT_NEAR(forward, 1.0, 0.01);
   EXPECT_NEAR(sideways, 1.0, 0.01);
+  EXPECT_GT(forward, forward_without);
 }
 
 }  // namespace

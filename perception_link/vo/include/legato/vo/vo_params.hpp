@@ -11,9 +11,11 @@ struct VoParams {
   int fast_threshold_max = 80;
   int bucket_width_px = 64;  // level-0 pixels; each level uses the same grid on its own image
   int features_per_bucket = 8;
-  // A corner whose 9 x 9 patch is an edge cannot be placed along it (the aperture problem): the
-  // smaller over the larger eigenvalue of the patch's gradient structure tensor must reach this.
-  double min_corner_eigen_ratio = 0.1;
+  // A corner whose 9 x 9 patch is an edge cannot be placed along it (the aperture problem): with
+  // a ratio above 0, the smaller over the larger eigenvalue of the patch's gradient structure
+  // tensor must reach it. Off by default: it also drops the edges across the motion, which
+  // measure it well (docs/visual_odometry.md, "The cause: edges along the motion").
+  double min_corner_eigen_ratio = 0.0;
   // Depth at a feature: the mean of its 3 x 3 level-0 neighbourhood (at least min_depth_samples
   // valid), refused where the neighbourhood spans a discontinuity.
   int min_depth_samples = 5;
