@@ -2,7 +2,8 @@
 // back at 0.3 m/s, the Multisense head at 10 Hz (512 x 512 here, the 1024 x 1024 optics scaled).
 // Drift of the chained VO windows over 10 m of path, and failure detection in a dark and a blur
 // phase: no measurement there, and no wrong measurement anywhere. And log2's crawl at the low
-// resolution of make demo's logs, where the key frame must outlive a frame.
+// resolution of make demo's logs, where the key frame must outlive a frame; and two frames a
+// known step apart in log4's area at that resolution, measured to scale.
 #include <gtest/gtest.h>
 
 #include <algorithm>
