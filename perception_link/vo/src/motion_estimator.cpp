@@ -97,6 +97,22 @@ Eigen::Matrix<double, 6, 6> refine(const std::vector<Correspondence>& in,
 
 }  // namespace
 
+Correspondence correspondence_of(const FeatureMatch& m, const FrameFeatures& key,
+                                 const FrameFeatures& cur, const PinholeCamera& camera) {
+  const Feature& a = key.features[static_cast<std::size_t>(m.ref)];
+  const Feature& b = cur.features[static_cast<std::size_t>(m.cur)];
+  Correspondence c;
+  c.p_ref = a.point;
+  c.p_cur = camera.back_project(m.uv_cur.x(), m.uv_cur.y(), b.point.z());
+  c.uv_ref = a.uv;
+  c.uv_cur = m.uv_cur;
+  c.level = a.level;
+  c.depth_sigma_rel = a.depth_sigma / a.point.z();
+  c.sigma_z_ref = a.depth_sigma;
+  c.sigma_z_cur = b.depth_sigma;
+  return c;
+}
+
 MotionEstimate estimate_motion(const std::vector<Correspondence>& in, const PinholeCamera& camera,
                                const VoParams& params) {
   MotionEstimate out;

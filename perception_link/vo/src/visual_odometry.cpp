@@ -243,21 +243,8 @@ MotionEstimate VisualOdometry::track_against_key(std::int64_t capture_ns,
     return {};
   }
   corr_.clear();
-  for (int i : clique) {
-    const FeatureMatch& m = matches_[static_cast<std::size_t>(i)];
-    const Feature& a = key_.features[static_cast<std::size_t>(m.ref)];
-    const Feature& b = cur_.features[static_cast<std::size_t>(m.cur)];
-    Correspondence c;
-    c.p_ref = a.point;
-    c.p_cur = camera_.back_project(m.uv_cur.x(), m.uv_cur.y(), b.point.z());
-    c.uv_ref = a.uv;
-    c.uv_cur = m.uv_cur;
-    c.level = a.level;
-    c.depth_sigma_rel = a.depth_sigma / a.point.z();
-    c.sigma_z_ref = a.depth_sigma;
-    c.sigma_z_cur = b.depth_sigma;
-    corr_.push_back(c);
-  }
+  for (int i : clique)
+    corr_.push_back(correspondence_of(matches_[static_cast<std::size_t>(i)], key_, cur_, camera_));
   MotionEstimate e = estimate_motion(corr_, camera_, params_);
   r.inliers = e.inliers;
   r.reprojection_px = e.mean_reprojection_px;

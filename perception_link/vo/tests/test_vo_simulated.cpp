@@ -288,21 +288,8 @@ double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio)
       clique_in.push_back({a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)});
     }
     std::vector<Correspondence> corr;
-    for (const int i : maximal_consistent_clique(clique_in, params.clique_tolerance_m)) {
-      const FeatureMatch& m = matches[static_cast<std::size_t>(i)];
-      const Feature& a = key.features[static_cast<std::size_t>(m.ref)];
-      const Feature& b = cur.features[static_cast<std::size_t>(m.cur)];
-      Correspondence c;
-      c.p_ref = a.point;
-      c.p_cur = cam.back_project(m.uv_cur.x(), m.uv_cur.y(), b.point.z());
-      c.uv_ref = a.uv;
-      c.uv_cur = m.uv_cur;
-      c.level = a.level;
-      c.depth_sigma_rel = a.depth_sigma / a.point.z();
-      c.sigma_z_ref = a.depth_sigma;
-      c.sigma_z_cur = b.depth_sigma;
-      corr.push_back(c);
-    }
+    for (const int i : maximal_consistent_clique(clique_in, params.clique_tolerance_m))
+      corr.push_back(correspondence_of(matches[static_cast<std::size_t>(i)], key, cur, cam));
     const MotionEstimate e = estimate_motion(corr, cam, params);
     if (e.ok) ratios.push_back(e.T_ref_cur.t.dot(t_true.normalized()) / t_true.norm());
   }

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "legato/vo/feature_matcher.hpp"
 #include "legato/vo/pinhole_camera.hpp"
 #include "legato/vo/se3.hpp"
 #include "legato/vo/vo_params.hpp"
@@ -20,6 +21,11 @@ struct Correspondence {
   double depth_sigma_rel = 0.0;    // relative depth sigma of the key point
   double sigma_z_ref = 0.0, sigma_z_cur = 0.0;  // depth sigmas of the two points (m)
 };
+
+/// The correspondence of a match between the key frame's and the current frame's features: the
+/// current point back-projected at the match's sub-pixel position with its corner's depth.
+Correspondence correspondence_of(const FeatureMatch& m, const FrameFeatures& key,
+                                 const FrameFeatures& cur, const PinholeCamera& camera);
 
 struct MotionEstimate {
   bool ok = false;
