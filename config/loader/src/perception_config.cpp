@@ -30,6 +30,8 @@ void read_vo(const MapReader& m, PerceptionConfig& c) {
   p.features_per_bucket = whole(m, "features_per_bucket", p.features_per_bucket, 1, 1000);
   p.min_corner_eigen_ratio =
       m.number_or("min_corner_eigen_ratio", p.min_corner_eigen_ratio, Bound::kUnitInterval);
+  p.aperture_eigen_ratio =
+      m.number_or("aperture_eigen_ratio", p.aperture_eigen_ratio, Bound::kUnitInterval);
   c.depth_noise_from_source = !m.has("depth_noise_k");
   p.depth_noise_k = m.number_or("depth_noise_k", p.depth_noise_k, Bound::kNonNegative);
   c.max_depth_from_source = !m.has("max_feature_depth_m");
@@ -142,6 +144,7 @@ PerceptionConfig read_perception_document(const YAML::Node& root, const std::str
                                   "bucket_width_px",
                                   "features_per_bucket",
                                   "min_corner_eigen_ratio",
+                                  "aperture_eigen_ratio",
                                   "depth_noise_k",
                                   "max_feature_depth_m",
                                   "search_radius_px",

@@ -54,6 +54,10 @@ TEST(PerceptionConfig, DefaultsWithoutSections) {
   const PerceptionConfig e =
       load_perception_config_from_string("vo: {min_corner_eigen_ratio: 0.25}\n", "p");
   EXPECT_DOUBLE_EQ(e.vo.min_corner_eigen_ratio, 0.25);
+  EXPECT_DOUBLE_EQ(c.vo.aperture_eigen_ratio, vo::VoParams{}.aperture_eigen_ratio);
+  const PerceptionConfig f =
+      load_perception_config_from_string("vo: {aperture_eigen_ratio: 0.2}\n", "p");
+  EXPECT_DOUBLE_EQ(f.vo.aperture_eigen_ratio, 0.2);
 }
 
 TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
@@ -106,6 +110,9 @@ TEST(PerceptionConfig, MistakesNameTheirLineAndKey) {
   EXPECT_NE(load_error("vo:\n  min_corner_eigen_ratio: 1.5\n").find("vo.min_corner_eigen_ratio"),
             std::string::npos)
       << load_error("vo:\n  min_corner_eigen_ratio: 1.5\n");
+  EXPECT_NE(load_error("vo:\n  aperture_eigen_ratio: -0.1\n").find("vo.aperture_eigen_ratio"),
+            std::string::npos)
+      << load_error("vo:\n  aperture_eigen_ratio: -0.1\n");
   EXPECT_NE(load_error("camera_in_base: {xyz: [0, 0]}\n").find("camera_in_base"),
             std::string::npos);
   EXPECT_NE(load_error("link:\n  enabled: true\n").find("link.peer_address"), std::string::npos)

@@ -54,12 +54,13 @@ const RenderedSequence& sequence(int size) {
   return r;
 }
 
-void BM_VoFrame(benchmark::State& state) {
+void run_vo_frames(benchmark::State& state, double aperture_eigen_ratio) {
   const RenderedSequence& seq = sequence(static_cast<int>(state.range(0)));
   const vo::PinholeCamera cam{seq.spec.width, seq.spec.height, seq.spec.fx,
                               seq.spec.fy,    seq.spec.cx,     seq.spec.cy};
   vo::VoParams params;
   params.depth_noise_k = seq.spec.depth_noise_k;
+  params.aperture_eigen_ratio = aperture_eigen_ratio;
   std::optional<vo::VisualOdometry> odometry;
   odometry.emplace(cam, vo::CameraMounting{seq.spec.R_base_cam, seq.spec.t_base_cam}, params);
   std::size_t i = 0;
@@ -88,6 +89,19 @@ void BM_VoFrame(benchmark::State& state) {
   state.counters["features"] = tracked > 0 ? features / static_cast<double>(tracked) : 0.0;
 }
 
+void BM_VoFrame(benchmark::State& state) {
+  run_vo_frames(state, vo::VoParams{}.aperture_eigen_ratio);
+}
+
+/// The baseline of the same run: every match's pixel noise round (aperture_eigen_ratio 0), so
+/// the detector computes no patch structure tensor.
+void BM_VoFrameRoundPixelNoise(benchmark::State& state) { run_vo_frames(state, 0.0); }
+
 }  // namespace
 
 BENCHMARK(BM_VoFrame)->Arg(1024)->Arg(512)->MinTime(2.0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VoFrameRoundPixelNoise)
+    ->Arg(1024)
+    ->Arg(512)
+    ->MinTime(2.0)
+    ->Unit(benchmark::kMillisecond);

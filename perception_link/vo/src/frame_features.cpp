@@ -29,9 +29,7 @@ int patch_sad(const std::array<std::int16_t, kPatchArea>& a,
   return sad;
 }
 
-double corner_eigen_ratio(const cv::Mat& image, int x, int y) {
-  // Structure tensor of the patch from central differences (the caller keeps the patch and its
-  // one-pixel ring inside the image).
+Eigen::Matrix2d patch_structure_tensor(const cv::Mat& image, int x, int y) {
   double sxx = 0.0, syy = 0.0, sxy = 0.0;
   for (int r = -kPatchHalf; r <= kPatchHalf; ++r) {
     const std::uint8_t* up = image.ptr<std::uint8_t>(y + r - 1);
@@ -45,10 +43,47 @@ double corner_eigen_ratio(const cv::Mat& image, int x, int y) {
       sxy += gx * gy;
     }
   }
-  const double half_trace = 0.5 * (sxx + syy);
-  const double spread = std::sqrt(0.25 * (sxx - syy) * (sxx - syy) + sxy * sxy);
-  const double largest = half_trace + spread;
-  return largest > 0.0 ? (half_trace - spread) / largest : 0.0;
+  Eigen::Matrix2d t;
+  t << sxx, sxy, sxy, syy;
+  return t;
+}
+
+namespace {
+/// The eigenvalues of a symmetric 2 x 2 matrix, larger first, in closed form.
+Eigen::Vector2d eigenvalues(const Eigen::Matrix2d& t) {
+  const double half_trace = 0.5 * (t(0, 0) + t(1, 1));
+  const double spread =
+      std::sqrt(0.25 * (t(0, 0) - t(1, 1)) * (t(0, 0) - t(1, 1)) + t(0, 1) * t(0, 1));
+  return {half_trace + spread, half_trace - spread};
+}
+}  // namespace
+
+double eigen_ratio(const Eigen::Matrix2d& tensor) {
+  const Eigen::Vector2d l = eigenvalues(tensor);
+  return l.x() > 0.0 ? std::max(0.0, l.y()) / l.x() : 0.0;
+}
+
+double corner_eigen_ratio(const cv::Mat& image, int x, int y) {
+  return eigen_ratio(patch_structure_tensor(image, x, y));
+}
+
+Eigen::Matrix2d aperture_shape(const Eigen::Matrix2d& tensor, double edge_ratio) {
+  if (!(edge_ratio > 0.0)) return Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d l = eigenvalues(tensor);
+  if (!(l.x() > 0.0)) return Eigen::Matrix2d::Identity();  // a flat patch: no direction to prefer
+  const double ratio = std::max(0.0, l.y()) / l.x();
+  if (ratio >= edge_ratio) return Eigen::Matrix2d::Identity();
+  // The variance along the edge over the variance across it, as the tensor predicts for the
+  // patch's alignment: the larger over the smaller eigenvalue.
+  const double inflation =
+      ratio * kMaxApertureInflation > 1.0 ? 1.0 / ratio : kMaxApertureInflation;
+  // The weaker eigenvector (along the edge): (t01, l_small - t00), or the axis where t01 is 0.
+  Eigen::Vector2d along(tensor(0, 1), l.y() - tensor(0, 0));
+  if (!(along.squaredNorm() > 1e-12 * l.x() * l.x())) {
+    along = tensor(0, 0) >= tensor(1, 1) ? Eigen::Vector2d::UnitY() : Eigen::Vector2d::UnitX();
+  }
+  along.normalize();
+  return Eigen::Matrix2d::Identity() + (inflation - 1.0) * along * along.transpose();
 }
 
 FeatureDetector::FeatureDetector(const PinholeCamera& camera, const VoParams& params)
@@ -127,9 +162,10 @@ void FeatureDetector::detect(const cv::Mat& grey, const cv::Mat& depth, FrameFea
         f.level = l;
         f.x = static_cast<int>(std::lround(k.pt.x));
         f.y = static_cast<int>(std::lround(k.pt.y));
-        if (params_.min_corner_eigen_ratio > 0.0 &&
-            corner_eigen_ratio(img, f.x, f.y) < params_.min_corner_eigen_ratio) {
-          continue;
+        if (params_.min_corner_eigen_ratio > 0.0 || params_.aperture_eigen_ratio > 0.0) {
+          const Eigen::Matrix2d tensor = patch_structure_tensor(img, f.x, f.y);
+          if (eigen_ratio(tensor) < params_.min_corner_eigen_ratio) continue;
+          f.pixel_shape = aperture_shape(tensor, params_.aperture_eigen_ratio);
         }
         // cv::pyrDown centres pixel x of level l + 1 on pixel 2x of level l.
         f.uv = Eigen::Vector2d(f.x * scale, f.y * scale);

@@ -67,7 +67,8 @@ Eigen::Matrix<double, 6, 6> refine(const std::vector<Correspondence>& in,
       const Residuals r = residuals(m, cam, R, t);
       if (!r.valid) continue;
       // Each residual's covariance in units of the level-0 pixel variance: the level's pixel
-      // noise (2^level) plus the depth noise of the projected point carried into the image.
+      // noise (2^level), shaped by the key corner's patch (longer along an edge), plus the depth
+      // noise of the projected point carried into the image.
       const double level_var = static_cast<double>(1 << (2 * m.level));
       for (int side = 0; side < 2; ++side) {
         const Eigen::Vector2d& e = side == 0 ? r.a : r.b;
@@ -75,7 +76,7 @@ Eigen::Matrix<double, 6, 6> refine(const std::vector<Correspondence>& in,
         const Eigen::Vector2d& gz = side == 0 ? r.ga : r.gb;
         const double sz = (side == 0 ? m.sigma_z_ref : m.sigma_z_cur) / kPixelSigma;
         const Eigen::Matrix2d info =
-            (level_var * Eigen::Matrix2d::Identity() + sz * sz * gz * gz.transpose()).inverse();
+            (level_var * m.pixel_shape + sz * sz * gz * gz.transpose()).inverse();
         const double maha2 = e.dot(info * e) / (kPixelSigma * kPixelSigma);  // whitened
         const double norm = std::sqrt(maha2);
         const double w = norm <= kHuber ? 1.0 : kHuber / norm;
@@ -110,6 +111,7 @@ Correspondence correspondence_of(const FeatureMatch& m, const FrameFeatures& key
   c.depth_sigma_rel = a.depth_sigma / a.point.z();
   c.sigma_z_ref = a.depth_sigma;
   c.sigma_z_cur = b.depth_sigma;
+  c.pixel_shape = a.pixel_shape;
   return c;
 }
 

@@ -2,6 +2,7 @@
 // moves sideways, so that the image shifts by a known sub-pixel amount; and refused input.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -115,6 +116,50 @@ TEST(FeatureDetection, KeepsNoFeatureOnAStraightEdge) {
   }
   EXPECT_EQ(on_edge, 0);
   EXPECT_GE(on_square, 4);
+}
+
+TEST(FeatureDetection, ApertureShapeIsLongAlongAnEdgeOnly) {
+  // A match on an edge slides along it: its pixel variance along the edge is 1 / ratio times
+  // that across (at most kMaxApertureInflation), and a corner's stays round.
+  const cv::Mat img = lines_and_a_square();
+  // A smooth slanted line (3 px, anti-aliased: the 1 px one of lines_and_a_square is a row of
+  // pixel steps, corners at its scale).
+  cv::Mat smooth(480, 640, CV_8U, cv::Scalar(40));
+  cv::line(smooth, cv::Point(100, 450), cv::Point(480, 400), cv::Scalar(200), 3, cv::LINE_AA);
+  const Eigen::Vector2d along =
+      (Eigen::Vector2d(480, 400) - Eigen::Vector2d(100, 450)).normalized();
+  const Eigen::Matrix2d slanted = patch_structure_tensor(smooth, 290, 425);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(aperture_shape(slanted, 0.1));
+  EXPECT_NEAR(es.eigenvalues()(0), 1.0, 1e-9);
+  EXPECT_NEAR(es.eigenvalues()(1), std::min(kMaxApertureInflation, 1.0 / eigen_ratio(slanted)),
+              1e-6);
+  EXPECT_GT(es.eigenvalues()(1), 10.0);
+  EXPECT_GT(std::abs(es.eigenvectors().col(1).dot(along)), 0.99);
+  // The horizontal line is long along x, the vertical one along y.
+  const Eigen::Matrix2d h = aperture_shape(patch_structure_tensor(img, 250, 100), 0.1);
+  EXPECT_GT(h(0, 0), 10.0);
+  EXPECT_NEAR(h(1, 1), 1.0, 0.01);
+  const Eigen::Matrix2d v = aperture_shape(patch_structure_tensor(img, 60, 250), 0.1);
+  EXPECT_NEAR(v(0, 0), 1.0, 0.01);
+  EXPECT_GT(v(1, 1), 10.0);
+  // The square's corner, a flat patch, and the shaping off: round.
+  EXPECT_TRUE(aperture_shape(patch_structure_tensor(img, 250, 170), 0.1).isIdentity(0.0));
+  EXPECT_TRUE(aperture_shape(Eigen::Matrix2d::Zero(), 0.1).isIdentity(0.0));
+  EXPECT_TRUE(aperture_shape(slanted, 0.0).isIdentity(0.0));
+  // The detector gives each feature its shape.
+  VoParams p;
+  p.aperture_eigen_ratio = 0.1;
+  FeatureDetector det(kCam, p);
+  FrameFeatures f;
+  det.detect(img, flat_depth(), f);
+  int long_ones = 0;
+  for (const Feature& x : f.features) {
+    const Eigen::Matrix2d t =
+        patch_structure_tensor(f.pyramid[static_cast<std::size_t>(x.level)], x.x, x.y);
+    EXPECT_TRUE(x.pixel_shape.isApprox(aperture_shape(t, 0.1)));
+    if (x.pixel_shape.trace() > 3.0) ++long_ones;
+  }
+  EXPECT_GT(long_ones, 5);
 }
 
 TEST(VisualOdometry, TracksASidewaysMotion) {

@@ -89,6 +89,37 @@ TEST(MotionEstimator, CovarianceCoversTheError) {
   EXPECT_LT(nees, 6.0);
 }
 
+/// The translation error of the motion from 150 matches, 50 of which lie on edges along the image
+/// motion and stayed 1.5 px behind along them (the aperture problem), with those matches' pixel
+/// variance 100 times larger along the edge (`shaped`) or round.
+double error_with_edges(bool shaped) {
+  Scene s;
+  std::mt19937_64 rng(17);
+  std::vector<Correspondence> m = make_matches(s, rng, 150, 0.3, 0.005);
+  for (std::size_t i = 0; i < 50; ++i) {
+    Correspondence& c = m[i];
+    const Eigen::Vector2d motion = c.uv_cur - s.cam.project(c.p_ref);
+    const Eigen::Vector2d along = motion.normalized();
+    c.uv_cur -= 1.5 * along;
+    c.p_cur = s.cam.back_project(c.uv_cur.x(), c.uv_cur.y(), c.p_cur.z());
+    if (shaped) c.pixel_shape += 99.0 * along * along.transpose();
+  }
+  const MotionEstimate e = estimate_motion(m, s.cam, VoParams{});
+  EXPECT_TRUE(e.ok);
+  return error_of(e, s).head<3>().norm();
+}
+
+TEST(MotionEstimator, MatchesOnAnEdgeMeasureOnlyAcrossIt) {
+  const double shaped = error_with_edges(true);
+  const double round = error_with_edges(false);
+  std::printf(
+      "translation error with a third of the matches 1.5 px behind along their edge: "
+      "%.2f mm shaped, %.2f mm round\n",
+      1e3 * shaped, 1e3 * round);
+  EXPECT_LT(shaped, 0.003);
+  EXPECT_GT(round, 2.5 * shaped);
+}
+
 TEST(MotionEstimator, RefusesTooFewMatches) {
   Scene s;
   std::mt19937_64 rng(1);

@@ -244,7 +244,8 @@ TEST(VoSimulated, KeepsItsKeyFrameOnACrawlAtLowResolution) {
 /// The key-to-current motion the VO measures between two frames of log4's industrial area at
 /// 256 x 256, the second taken `step_m` along the base's axis `axis` (0 forward, 1 left) from
 /// the first, at 40 poses along the log; the median of measured / true along the step.
-double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio) {
+double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio,
+                         double aperture_eigen_ratio = 0.0) {
   const auto cfg = config::load_config(std::string(LEGATO_SOURCE_DIR "/config/hyq.yaml"));
   sim::Scenario sc;
   EXPECT_TRUE(sim::make_scenario("log4", sim::standing_height(cfg.robot, cfg.nominal_q), 0.0, sc));
@@ -257,6 +258,7 @@ double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio)
   VoParams params;
   params.depth_noise_k = spec.depth_noise_k;
   params.min_corner_eigen_ratio = min_corner_eigen_ratio;
+  params.aperture_eigen_ratio = aperture_eigen_ratio;
   std::vector<double> ratios;
   for (int k = 0; k < 40; ++k) {
     const double t = 20.0 + 7.0 * k;
@@ -303,19 +305,25 @@ double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio)
 TEST(VoSimulated, MeasuresAStepToScaleAtLowResolution) {
   // Forward, the image moves away from the point ahead: along the walls' mortar and the ramp's
   // rivet rows, which point there too. FAST corners on such an edge cannot be placed along it,
-  // and their matches stay behind: without the corner test (min_corner_eigen_ratio 0, the
-  // default) a 2 cm forward step is measured 1.5 % short (median 0.9846). The
-  // corner test drops them.
+  // and their matches stay behind: with neither the corner test (min_corner_eigen_ratio) nor
+  // the aperture shaping (aperture_eigen_ratio) a 2 cm forward step is measured 1.5 % short
+  // (median 0.9846). The corner test drops those corners; the shaping keeps them but lets them
+  // measure the motion across their edge only.
   const double forward = median_step_ratio(0, 0.02, 0.1);
   const double sideways = median_step_ratio(1, 0.02, 0.1);
+  const double forward_shaped = median_step_ratio(0, 0.02, 0.0, 0.1);
+  const double sideways_shaped = median_step_ratio(1, 0.02, 0.0, 0.1);
   const double forward_without = median_step_ratio(0, 0.02, 0.0);
   std::printf(
-      "measured / true along a 2 cm step with the corner test: forward %.4f, sideways %.4f; "
-      "forward without it %.4f\n",
-      forward, sideways, forward_without);
+      "measured / true along a 2 cm step: with the corner test forward %.4f, sideways %.4f; "
+      "with the aperture shaping forward %.4f, sideways %.4f; with neither forward %.4f\n",
+      forward, sideways, forward_shaped, sideways_shaped, forward_without);
   EXPECT_NEAR(forward, 1.0, 0.01);
   EXPECT_NEAR(sideways, 1.0, 0.01);
+  EXPECT_NEAR(forward_shaped, 1.0, 0.01);
+  EXPECT_NEAR(sideways_shaped, 1.0, 0.01);
   EXPECT_GT(forward, forward_without);
+  EXPECT_GT(forward_shaped, forward_without);
 }
 
 }  // namespace

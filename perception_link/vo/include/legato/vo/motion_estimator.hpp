@@ -1,9 +1,9 @@
 #pragma once
 // Camera motion from the inlier matches: absolute orientation of the 3D-3D pairs (Horn /
 // Umeyama), then Gauss-Newton on the reprojection error both ways (key points into the current
-// image, current points into the key image), each weighted by its pixel noise and by its point's
-// depth noise carried into the image, an outlier pass, a second refinement, and the covariance
-// from the Gauss-Newton information.
+// image, current points into the key image), each weighted by its pixel noise (longer along an
+// edge: the aperture problem) and by its point's depth noise carried into the image, an outlier
+// pass, a second refinement, and the covariance from the Gauss-Newton information.
 #include <Eigen/Core>
 #include <vector>
 
@@ -20,6 +20,8 @@ struct Correspondence {
   int level = 0;                   // pyramid level of the match (its pixel noise is 2^level)
   double depth_sigma_rel = 0.0;    // relative depth sigma of the key point
   double sigma_z_ref = 0.0, sigma_z_cur = 0.0;  // depth sigmas of the two points (m)
+  // The shape of the match's pixel noise: its key corner's (Feature::pixel_shape).
+  Eigen::Matrix2d pixel_shape = Eigen::Matrix2d::Identity();
 };
 
 /// The correspondence of a match between the key frame's and the current frame's features: the

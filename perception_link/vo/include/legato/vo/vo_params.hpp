@@ -16,6 +16,11 @@ struct VoParams {
   // tensor must reach it. Off by default: it also drops the edges across the motion, which
   // measure it well (docs/visual_odometry.md, "The cause: edges along the motion").
   double min_corner_eigen_ratio = 0.0;
+  // A match on an edge measures the motion across it only: below this eigenvalue ratio, its pixel
+  // variance along the edge is 1 / ratio times that across it (frame_features.hpp,
+  // aperture_shape), in the motion's Gauss-Newton. 0: every match the same in every direction
+  // (docs/visual_odometry.md, "The aperture shaping").
+  double aperture_eigen_ratio = 0.1;
   // Depth at a feature: the mean of its 3 x 3 level-0 neighbourhood (at least min_depth_samples
   // valid), refused where the neighbourhood spans a discontinuity.
   int min_depth_samples = 5;
