@@ -115,6 +115,13 @@ Correspondence correspondence_of(const FeatureMatch& m, const FrameFeatures& key
   return c;
 }
 
+CliqueInput clique_input_of(const FeatureMatch& m, const FrameFeatures& key,
+                            const FrameFeatures& cur) {
+  const Feature& a = key.features[static_cast<std::size_t>(m.ref)];
+  const Feature& b = cur.features[static_cast<std::size_t>(m.cur)];
+  return {a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)};
+}
+
 MotionEstimate estimate_motion(const std::vector<Correspondence>& in, const PinholeCamera& camera,
                                const VoParams& params) {
   MotionEstimate out;

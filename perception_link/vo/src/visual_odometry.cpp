@@ -231,11 +231,7 @@ MotionEstimate VisualOdometry::track_against_key(std::int64_t capture_ns,
   r.matches = static_cast<int>(matches_.size());
   std::vector<CliqueInput> clique_in;
   clique_in.reserve(matches_.size());
-  for (const FeatureMatch& m : matches_) {
-    const Feature& a = key_.features[static_cast<std::size_t>(m.ref)];
-    const Feature& b = cur_.features[static_cast<std::size_t>(m.cur)];
-    clique_in.push_back({a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)});
-  }
+  for (const FeatureMatch& m : matches_) clique_in.push_back(clique_input_of(m, key_, cur_));
   const std::vector<int> clique = maximal_consistent_clique(clique_in, params_.clique_tolerance_m);
   if (static_cast<int>(clique.size()) < params_.min_inliers) {
     r.inliers = static_cast<int>(clique.size());

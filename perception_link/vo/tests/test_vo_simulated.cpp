@@ -214,7 +214,8 @@ TEST(VoSimulated, KeepsItsKeyFrameOnACrawlAtLowResolution) {
   // below 120 inliers, so at every frame (286 key frames of 300): the windows chained steps of a
   // fraction of a pixel, with a median error of 19.5 mm on 7 cm and 8.3 % of the path along
   // the motion. Kept while it tracks, the key spans the window: 25 key frames, 6.4 mm, -5.0 %.
-  // With the camera's thin lines averaged over each pixel (docs/simulator.md): 4.7 mm, -0.92 %.
+  // With the camera's thin lines averaged over each pixel (docs/simulator.md): 4.7 mm, -0.92 %;
+  // with the VO's aperture shaping too (the default): 4.2 mm, -0.72 %.
   const SequenceResult r = run_sequence(60.0, Phase{}, Phase{}, Camera{256, 5.0}, "log2");
   std::printf("frames %llu, measurements %llu, key frames %llu\n",
               static_cast<unsigned long long>(r.counters.frames),
@@ -284,11 +285,7 @@ double median_step_ratio(int axis, double step_m, double min_corner_eigen_ratio,
     match_features(key, cur, cam, Eigen::Matrix3d::Identity(), t_true, params.search_radius_px,
                    params.max_patch_sad, matches);
     std::vector<CliqueInput> clique_in;
-    for (const FeatureMatch& m : matches) {
-      const Feature& a = key.features[static_cast<std::size_t>(m.ref)];
-      const Feature& b = cur.features[static_cast<std::size_t>(m.cur)];
-      clique_in.push_back({a.point, b.point, std::hypot(a.depth_sigma, b.depth_sigma)});
-    }
+    for (const FeatureMatch& m : matches) clique_in.push_back(clique_input_of(m, key, cur));
     std::vector<Correspondence> corr;
     for (const int i : maximal_consistent_clique(clique_in, params.clique_tolerance_m))
       corr.push_back(correspondence_of(matches[static_cast<std::size_t>(i)], key, cur, cam));

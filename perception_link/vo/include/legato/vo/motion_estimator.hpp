@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "legato/vo/feature_matcher.hpp"
+#include "legato/vo/inlier_clique.hpp"
 #include "legato/vo/pinhole_camera.hpp"
 #include "legato/vo/se3.hpp"
 #include "legato/vo/vo_params.hpp"
@@ -28,6 +29,9 @@ struct Correspondence {
 /// current point back-projected at the match's sub-pixel position with its corner's depth.
 Correspondence correspondence_of(const FeatureMatch& m, const FrameFeatures& key,
                                  const FrameFeatures& cur, const PinholeCamera& camera);
+/// The same match as the inlier clique sees it: its two 3D points and their combined depth sigma.
+CliqueInput clique_input_of(const FeatureMatch& m, const FrameFeatures& key,
+                            const FrameFeatures& cur);
 
 struct MotionEstimate {
   bool ok = false;
