@@ -114,6 +114,7 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
   p.partial_max_disagreement_rad =
       m.number_or("partial_max_disagreement_rad", p.partial_max_disagreement_rad, Bound::kPositive);
   p.overlap_cell_m = m.number_or("overlap_cell_m", p.overlap_cell_m, Bound::kPositive);
+  p.overlap_facing_sensor = boolean_or(m, "overlap_facing_sensor", p.overlap_facing_sensor);
   p.reference_update_overlap =
       m.number_or("reference_update_overlap", p.reference_update_overlap, Bound::kUnitInterval);
   p.reference_update_on_refusal =
@@ -184,6 +185,7 @@ PerceptionConfig read_perception_document(const YAML::Node& root, const std::str
                                       "partial_max_disagreement_m",
                                       "partial_max_disagreement_rad",
                                       "overlap_cell_m",
+                                      "overlap_facing_sensor",
                                       "reference_update_overlap",
                                       "reference_update_on_refusal",
                                       "place_with_odometry",

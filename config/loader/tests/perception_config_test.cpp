@@ -68,8 +68,11 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
       "aicp:\n  voxel_leaf_m: 0.12\n  alpha_m: 0.015\n  trim_min: 0.3\n"
       "  reference_update_on_refusal: false\n  max_iterations: 30\n"
       "  place_with_odometry: false\n  min_normal_cos: -1\n  partial_alignment: false\n"
-      "  weak_direction_sigma_m: 2.5\n  partial_max_disagreement_m: 0.03\n",
+      "  weak_direction_sigma_m: 2.5\n  partial_max_disagreement_m: 0.03\n"
+      "  overlap_facing_sensor: false\n",
       "p.yaml");
+  EXPECT_TRUE(d.aicp.overlap_facing_sensor);
+  EXPECT_FALSE(c.aicp.overlap_facing_sensor);
   EXPECT_TRUE(d.aicp.partial_alignment);
   EXPECT_FALSE(c.aicp.partial_alignment);
   EXPECT_DOUBLE_EQ(c.aicp.weak_direction_sigma_m, 2.5);

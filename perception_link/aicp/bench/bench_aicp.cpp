@@ -79,9 +79,9 @@ const Sweeps& sweeps() {
   return s;
 }
 
-void BM_AicpAlignment(benchmark::State& state) {
+void run_alignment(benchmark::State& state, const aicp::AicpParams& params) {
   const Sweeps& s = sweeps();
-  aicp::AicpRegistrar registrar(s.geometry, aicp::AicpParams{});
+  aicp::AicpRegistrar registrar(s.geometry, params);
   registrar.process(s.readings[0]);  // the reference
   aicp::AicpResult last;
   for (auto _ : state) {
@@ -94,6 +94,16 @@ void BM_AicpAlignment(benchmark::State& state) {
   state.counters["aligned"] = last.outcome == aicp::AicpOutcome::kAligned ? 1 : 0;
   state.counters["beams"] = static_cast<double>(s.readings[1].points->size());
 }
+void BM_AicpAlignment(benchmark::State& state) { run_alignment(state, aicp::AicpParams{}); }
 BENCHMARK(BM_AicpAlignment)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+/// The baseline of the same run: Omega by the reference's cells alone, without the facing test
+/// (overlap.hpp).
+void BM_AicpAlignmentOverlapByCellsAlone(benchmark::State& state) {
+  aicp::AicpParams params;
+  params.overlap_facing_sensor = false;
+  run_alignment(state, params);
+}
+BENCHMARK(BM_AicpAlignmentOverlapByCellsAlone)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace

@@ -225,9 +225,10 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     for (std::size_t i = 0; i < voxels->size(); i += stride) subset->push_back((*voxels)[i]);
   }
   const Points& points = *subset;
+  const Vec3 reading_sensor = reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle;
   auto omega = [&] {
-    return overlap(points, reference_->grid, reference_->R_w_b, reference_->p_w_b, geometry_,
-                   params_);
+    return overlap(points, reading_sensor, reference_->grid, reference_->R_w_b, reference_->p_w_b,
+                   geometry_, params_);
   };
   res.overlap = omega();
   if (res.overlap < params_.reference_update_overlap) {
@@ -238,8 +239,8 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   }
   // The reading's normals, turned toward its sensor at the sweep's end, for the ICP's normal
   // check (AicpParams::min_normal_cos).
-  const PointsWithNormals::Ptr with_normal = with_normals(
-      points, params_.normal_neighbours, reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle);
+  const PointsWithNormals::Ptr with_normal =
+      with_normals(points, params_.normal_neighbours, reading_sensor);
   IcpResult icp;
   AicpOutcome outcome = align(*with_normal, reading, res, icp);
   if (outcome == AicpOutcome::kResidualTooHigh && params_.reference_update_on_refusal &&

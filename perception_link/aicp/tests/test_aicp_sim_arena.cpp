@@ -12,6 +12,8 @@
 //  - A featureless corridor: the walls, floor and ceiling leave the axis unconstrained; the
 //    reading is aligned across it only, or refused as degenerate with partial alignment off.
 //  - Wrong initial guesses (metres, tens of degrees): refused, or right; never a wrong pose.
+//  - Omega against the truth (the share of the reading the reference's sensor saw, by ray
+//    casting) in the hall, the yard and two rooms with a wall between them.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -21,6 +23,8 @@
 #include <vector>
 
 #include "legato/aicp/aicp_registrar.hpp"
+#include "legato/aicp/cloud_filters.hpp"
+#include "legato/aicp/overlap.hpp"
 #include "legato/aicp/scan_accumulator.hpp"
 #include "legato/sim/spinning_lidar.hpp"
 #include "legato/sim/world.hpp"
@@ -321,7 +325,7 @@ TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
 
 TEST(AicpSimArena, AlignsFarFromTheReferenceInAClutteredYard) {
   // Walking along the yard's lane: aligned to 5 cm / 1 deg out to 13 m from the reference
-  // (overlap ~0.23); beyond, the sweeps share too little to fix the position along the lane and
+  // (overlap ~0.22); beyond, the sweeps share too little to fix the position along the lane and
   // the alignment is refused, never reported wrong; below 11 % the reading becomes the reference.
   const std::vector<Trial> yard =
       run_trials(storage_yard(), {8.0}, {0.0, 4.0, 8.0, 10.0, 12.0, 13.0, 14.0, 15.0, 16.0}, 51);
@@ -441,6 +445,130 @@ TEST(AicpSimArena, RefusesWrongInitialGuesses) {
       }
     }
     EXPECT_GE(refused, 4) << "alpha " << alpha;
+  }
+}
+
+/// Two rooms through a doorway: a workshop (x -8..0) and a store (x 0.2..10), 3 m high, the
+/// wall between them 0.2 m thick with a doorway 1.6 m wide and 2.2 m high. Both rooms have crates
+/// at every angle. A reading taken in the store sees the workshop only through the doorway.
+const sim::World& two_rooms() {
+  static const sim::World w([] {
+    sim::WorldSpec spec;
+    spec.name = "two-rooms";
+    spec.x_min = -8.0;
+    spec.x_max = 10.0;
+    spec.y_min = -5.0;
+    spec.y_max = 5.0;
+    const double h = 3.0, t = 0.2;
+    auto wall = [&](double x0, double y0, double x1, double y1, double z0, double z1) {
+      spec.boxes.push_back({Vec3(x0, y0, z0), Vec3(x1, y1, z1), sim::Texture::kBrick});
+    };
+    wall(-8.0 - t, -5.0 - t, -8.0, 5.0 + t, -0.1, h);  // workshop's end
+    wall(10.0, -5.0 - t, 10.0 + t, 5.0 + t, -0.1, h);  // store's end
+    wall(-8.0, -5.0 - t, 10.0, -5.0, -0.1, h);         // sides
+    wall(-8.0, 5.0, 10.0, 5.0 + t, -0.1, h);
+    wall(0.0, -5.0, 0.2, -0.8, -0.1, h);  // the wall between, with its doorway
+    wall(0.0, 0.8, 0.2, 5.0, -0.1, h);
+    wall(0.0, -0.8, 0.2, 0.8, 2.2, h);
+    spec.boxes.push_back(
+        {Vec3(-8.0 - t, -5.0 - t, h), Vec3(10.0 + t, 5.0 + t, h + t), sim::Texture::kCeiling});
+    Uniform u(4242);
+    for (double x = -7.2; x < 9.5; x += 1.9) {
+      if (std::abs(x - 0.1) < 1.0) continue;
+      for (double side : {-1.0, 1.0}) {
+        const double cx = x + u.in(-0.5, 0.5);
+        const double cy = side * u.in(1.8, 4.2);
+        const double hx = u.in(0.2, 0.6), hy = u.in(0.2, 0.6), hz = u.in(0.4, 2.0);
+        spec.boxes.push_back({Vec3(cx - hx, cy - hy, 0.0), Vec3(cx + hx, cy + hy, hz),
+                              sim::Texture::kMetal, u.in(0.0, std::numbers::pi / 2.0)});
+      }
+    }
+    return spec;
+  }());
+  return w;
+}
+
+/// Omega three ways for a reading and a reference each cast from its true pose: by the cells
+/// alone, with the facing test (what the registrar uses), and the truth: the share of the
+/// reading's points that the reference's sensor sees from where it stood (a ray from it to the
+/// point hits nothing before it), inside its field of view and range.
+struct OverlapMeasures {
+  double cells = 0.0, facing = 0.0, visible = 0.0;
+};
+
+OverlapMeasures overlap_measures(const sim::World& w, const Pose& reference_pose,
+                                 const Pose& reading_pose, std::uint64_t seed) {
+  AicpParams params;
+  const LidarGeometry g = geometry_of({});
+  const Vec3 s_ref = reference_pose.p + reference_pose.R * g.t_base_spindle;
+  const Vec3 s_read = reading_pose.p + reading_pose.R * g.t_base_spindle;
+  const Reading reference = true_sweep(w, reference_pose, seed);
+  const OccupancyGrid grid(*with_normals(*voxel_filter(*reference.points, params.voxel_leaf_m),
+                                         params.normal_neighbours, s_ref),
+                           params.overlap_cell_m);
+  const Points::Ptr reading =
+      voxel_filter(*true_sweep(w, reading_pose, seed + 1).points, params.voxel_leaf_m);
+  OverlapMeasures m;
+  params.overlap_facing_sensor = false;
+  m.cells = overlap(*reading, s_read, grid, reference_pose.R, reference_pose.p, g, params);
+  params.overlap_facing_sensor = true;
+  m.facing = overlap(*reading, s_read, grid, reference_pose.R, reference_pose.p, g, params);
+  std::size_t seen = 0;
+  for (const auto& q : reading->points) {
+    const Vec3 d = Vec3(q.x, q.y, q.z) - s_ref;
+    const double range = d.norm();
+    if (range < params.min_range_m || range > params.max_range_m) continue;
+    if (!g.in_field_of_view(reference_pose.R.transpose() * d)) continue;
+    sim::RayHit hit;
+    // 15 cm: the voxel's centroid and the range noise, behind the surface first hit.
+    if (!w.raycast(s_ref, d / range, range + 1.0, hit) || hit.distance > range - 0.15) ++seen;
+  }
+  m.visible = static_cast<double>(seen) / static_cast<double>(reading->size());
+  return m;
+}
+
+TEST(AicpSimArena, OverlapIsTheShareOfTheReadingTheReferenceSaw) {
+  // In the hall and the yard, walking on and turned back, Omega is within 0.05 of the truth with
+  // or without the facing test. In the next room, the wall between the rooms puts both of its
+  // faces in the same cells: counted by the cells alone, the store's face (which the workshop's
+  // sensor never saw) adds about 0.1 to Omega; with the facing test it is within 0.05 again.
+  struct Case {
+    const char* where;
+    const sim::World& world;
+    Pose reference, reading;
+    bool wall_between;
+  };
+  const sim::World& hall = industrial();
+  const sim::World& yard = storage_yard();
+  const sim::World& rooms = two_rooms();
+  std::vector<Case> cases;
+  for (double x : {9.0, 13.0, 16.0})
+    cases.push_back({"hall", hall, standing(hall, 0, 0, 0), standing(hall, x, 0.3, 8), false});
+  for (double x : {13.0, 20.0})
+    cases.push_back({"hall", hall, standing(hall, 0, 0, 0), standing(hall, x, 0.3, 180), false});
+  for (double x : {8.0, 13.0, 15.0, 16.0})
+    cases.push_back({"yard", yard, standing(yard, 0, 0, 0), standing(yard, x, 0.3, 8), false});
+  for (const auto& [x, yaw] : {std::pair{3.0, 90.0}, {3.0, 180.0}, {5.0, 180.0}})
+    cases.push_back({"rooms", rooms, yawed(-6.0, 0.5, 0.6, 0.0), yawed(x, 0.2, 0.6, yaw), true});
+  std::uint64_t seed = 70;
+  for (const Case& c : cases) {
+    const OverlapMeasures m = overlap_measures(c.world, c.reference, c.reading, seed);
+    seed += 2;
+    const Vec3 offset = c.reading.p - c.reference.p;
+    std::printf("%-5s %4.1f m apart: Omega %.3f (cells alone %.3f), seen by the reference %.3f\n",
+                c.where, offset.norm(), m.facing, m.cells, m.visible);
+    SCOPED_TRACE(std::string(c.where) + " " + std::to_string(offset.norm()));
+    EXPECT_NEAR(m.facing, m.visible, 0.05);
+    if (c.wall_between) {
+      EXPECT_GT(m.cells - m.visible, 0.08);
+    } else {
+      EXPECT_NEAR(m.cells, m.visible, 0.05);
+    }
+    // The forced reference update comes where the truth is below 11 %, and only there (away from
+    // the edge: the hall at 16 m is at 0.110 both ways).
+    if (std::abs(m.visible - 0.11) > 0.02) {
+      EXPECT_EQ(m.facing < 0.11, m.visible < 0.11);
+    }
   }
 }
 

@@ -275,7 +275,8 @@ TEST(Overlap, FromFieldOfViewRangeAndOccupancy) {
         *voxel_filter(*test::transformed(*test::room(0.005, 2), Mat3::Identity(), {dx, 0, 0}),
                       params.voxel_leaf_m),
         12, {dx, 0, 1});
-    omega.push_back(overlap(*moved, grid, Mat3::Identity(), Vec3::Zero(), geometry, params));
+    omega.push_back(
+        overlap(*moved, Vec3(dx, 0, 1), grid, Mat3::Identity(), Vec3::Zero(), geometry, params));
   }
   // In place: all but what lies in the blind cone behind the sensor (the wall at x = -2).
   EXPECT_GT(omega[0], 0.6);
@@ -286,6 +287,36 @@ TEST(Overlap, FromFieldOfViewRangeAndOccupancy) {
   EXPECT_LT(omega[2], 0.25);
   EXPECT_LT(omega[2], 0.5 * omega[1]);
   EXPECT_EQ(omega[3], 0.0);
+}
+
+TEST(Overlap, CountsOnlyTheFaceTheReferenceSaw) {
+  // A wall 0.2 m thick at x = 0..0.2: the reference's sensor, at x = -3, sees its face at x = 0;
+  // a reading's sensor at x = +3 sees the other face, in the same 0.4 m cells. By the cells alone
+  // the reading overlaps in full; with the facing test, not at all. The same face seen from the
+  // reference's side overlaps in full either way.
+  AicpParams params;
+  const LidarGeometry geometry;
+  auto face = [](double x) {
+    Points::Ptr c(new Points);
+    for (double y = -2.0; y <= 2.0; y += 0.05)
+      for (double z = 0.05; z <= 2.0; z += 0.05)
+        c->push_back(
+            pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
+    return c;
+  };
+  const Vec3 reference_sensor(-3.0, 0.0, 1.0);
+  const OccupancyGrid grid(*with_normals(*face(0.0), params.normal_neighbours, reference_sensor),
+                           params.overlap_cell_m);
+  const Vec3 p_w_ref = reference_sensor - geometry.t_base_spindle;
+  auto omega = [&](double x, const Vec3& sensor, bool facing) {
+    params.overlap_facing_sensor = facing;
+    return overlap(*face(x), sensor, grid, Mat3::Identity(), p_w_ref, geometry, params);
+  };
+  const Vec3 behind(3.0, 0.0, 1.0), in_front(-2.0, 0.5, 1.2);
+  EXPECT_GT(omega(0.2, behind, false), 0.99);
+  EXPECT_EQ(omega(0.2, behind, true), 0.0);
+  EXPECT_GT(omega(0.0, in_front, true), 0.99);
+  EXPECT_GT(omega(0.0, in_front, false), 0.99);
 }
 
 TEST(ScanAccumulator, HalfARevolutionMakesACloud) {

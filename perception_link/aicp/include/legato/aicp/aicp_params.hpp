@@ -55,6 +55,8 @@ struct AicpParams {
   // Overlap (Omega): reading points inside the reference's field of view and range that fall in
   // a cell of this size occupied by the reference.
   double overlap_cell_m = 0.4;
+  // ... and only where a reference surface in that cell faces the reading's sensor (overlap.hpp).
+  bool overlap_facing_sensor = true;
   // Below this overlap the reference is replaced by the latest successfully aligned cloud.
   double reference_update_overlap = 0.11;
   // A reading refused by eq. 7-9 against the reference is aligned once more against the latest
