@@ -119,6 +119,12 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
       m.number_or("reference_update_overlap", p.reference_update_overlap, Bound::kUnitInterval);
   p.reference_update_on_refusal =
       boolean_or(m, "reference_update_on_refusal", p.reference_update_on_refusal);
+  p.kept_references = whole(m, "kept_references", p.kept_references, 0, 64);
+  p.return_overlap = m.number_or("return_overlap", p.return_overlap, Bound::kUnitInterval);
+  p.return_hysteresis_m =
+      m.number_or("return_hysteresis_m", p.return_hysteresis_m, Bound::kNonNegative);
+  p.keyframe_spacing_m =
+      m.number_or("keyframe_spacing_m", p.keyframe_spacing_m, Bound::kNonNegative);
   p.place_with_odometry = boolean_or(m, "place_with_odometry", p.place_with_odometry);
   p.covariance_inflation =
       m.number_or("covariance_inflation", p.covariance_inflation, Bound::kPositive);
@@ -188,6 +194,10 @@ PerceptionConfig read_perception_document(const YAML::Node& root, const std::str
                                       "overlap_facing_sensor",
                                       "reference_update_overlap",
                                       "reference_update_on_refusal",
+                                      "kept_references",
+                                      "return_overlap",
+                                      "return_hysteresis_m",
+                                      "keyframe_spacing_m",
                                       "place_with_odometry",
                                       "covariance_inflation",
                                       "min_sigma_position_m",

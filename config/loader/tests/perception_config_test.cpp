@@ -69,10 +69,18 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
       "  reference_update_on_refusal: false\n  max_iterations: 30\n"
       "  place_with_odometry: false\n  min_normal_cos: -1\n  partial_alignment: false\n"
       "  weak_direction_sigma_m: 2.5\n  partial_max_disagreement_m: 0.03\n"
-      "  overlap_facing_sensor: false\n",
+      "  overlap_facing_sensor: false\n  kept_references: 0\n  keyframe_spacing_m: 6\n"
+      "  return_overlap: 0.6\n  return_hysteresis_m: 2\n",
       "p.yaml");
   EXPECT_TRUE(d.aicp.overlap_facing_sensor);
   EXPECT_FALSE(c.aicp.overlap_facing_sensor);
+  EXPECT_EQ(d.aicp.kept_references, 8);
+  EXPECT_EQ(c.aicp.kept_references, 0);
+  EXPECT_DOUBLE_EQ(c.aicp.keyframe_spacing_m, 6.0);
+  EXPECT_DOUBLE_EQ(c.aicp.return_overlap, 0.6);
+  EXPECT_DOUBLE_EQ(c.aicp.return_hysteresis_m, 2.0);
+  EXPECT_NE(load_error("aicp:\n  kept_references: -1\n").find("p.yaml:2: aicp.kept_references"),
+            std::string::npos);
   EXPECT_TRUE(d.aicp.partial_alignment);
   EXPECT_FALSE(c.aicp.partial_alignment);
   EXPECT_DOUBLE_EQ(c.aicp.weak_direction_sigma_m, 2.5);

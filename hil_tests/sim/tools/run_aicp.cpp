@@ -41,7 +41,12 @@ std::optional<Correction> RunAicp::add_line(const aicp::LineScan& line) {
   const auto t0 = std::chrono::steady_clock::now();
   const aicp::AicpResult res = registrar_.process(reading);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (res.reference_updated) ++stats_.forced_updates;
+  if (res.reference_returned) {
+    ++stats_.returns;
+  } else if (res.reference_updated) {
+    ++stats_.forced_updates;
+  }
+  if (res.became_keyframe) ++stats_.keyframes;
   AicpSweepRecord rec;
   rec.end_ns = reading.end_ns;
   rec.result = res;

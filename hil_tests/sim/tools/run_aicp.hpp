@@ -29,6 +29,9 @@ struct AicpRunStatistics {
   long too_few_points = 0;  // empty or tiny after filtering
   long forced_updates = 0;  // the reference became the last aligned sweep (overlap below 11 %,
                             // or eq. 7-9 refused the sweep against the old reference)
+  long returns = 0;         // the reference became a kept one nearer the sweep (keyframes)
+  long keyframes = 0;       // an aligned sweep became the reference (AicpParams::
+                            // keyframe_spacing_m from every other)
   long lines_without_pose = 0;
   long attached = 0;          // accepted by the estimator
   long refused = 0;           // refused by the estimator

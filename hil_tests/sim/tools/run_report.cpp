@@ -182,14 +182,16 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
                  "AICP %s %s: %ld sweeps, %ld aligned (%ld in part; overlap %.2f mean, %.2f lowest "
                  "aligned; "
                  "%.1f iterations, %.0f ms per alignment), %ld became the reference, %ld updates "
-                 "to the last aligned sweep, refused: %ld by eq. 7-9, %ld degenerate, %ld without "
+                 "to the last aligned sweep, %ld keyframes, %ld returns to a kept one, refused: "
+                 "%ld by eq. 7-9, %ld degenerate, %ld without "
                  "matches, %ld too small; %ld attached, %ld refused by the estimator, %ld still "
                  "in flight; the ICP moved the estimator's pose by %.2f cm on average; the "
                  "estimator applied %llu corrections and gated %llu (VO and AICP together)\n",
                  r.imu.c_str(), pretty_config(r.config), a.sweeps, a.aligned, a.partial,
                  a.mean_overlap, a.min_overlap_aligned, a.mean_iterations, a.ms_per_alignment,
-                 a.references, a.forced_updates, a.residual_high, a.degenerate, a.no_matches,
-                 a.too_few_points, a.attached, a.refused, a.pending, 100.0 * a.mean_correction_m,
+                 a.references, a.forced_updates, a.keyframes, a.returns, a.residual_high,
+                 a.degenerate, a.no_matches, a.too_few_points, a.attached, a.refused, a.pending,
+                 100.0 * a.mean_correction_m,
                  static_cast<unsigned long long>(r.counters.corrections_applied),
                  static_cast<unsigned long long>(r.counters.corrections_gated));
   }
@@ -245,9 +247,9 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << "}"
         << ",\"aicp\":{\"sweeps\":" << r.aicp.sweeps << ",\"aligned\":" << r.aicp.aligned
         << ",\"partial\":" << r.aicp.partial << ",\"references\":" << r.aicp.references
-        << ",\"forced_updates\":" << r.aicp.forced_updates
-        << ",\"residual_high\":" << r.aicp.residual_high << ",\"degenerate\":" << r.aicp.degenerate
-        << ",\"no_matches\":" << r.aicp.no_matches
+        << ",\"forced_updates\":" << r.aicp.forced_updates << ",\"keyframes\":" << r.aicp.keyframes
+        << ",\"returns\":" << r.aicp.returns << ",\"residual_high\":" << r.aicp.residual_high
+        << ",\"degenerate\":" << r.aicp.degenerate << ",\"no_matches\":" << r.aicp.no_matches
         << ",\"too_few_points\":" << r.aicp.too_few_points << ",\"attached\":" << r.aicp.attached
         << ",\"refused\":" << r.aicp.refused << ",\"pending\":" << r.aicp.pending
         << ",\"mean_overlap\":" << r.aicp.mean_overlap
@@ -320,7 +322,8 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
     std::ofstream f(d + "/aicp_sweeps.csv");
     f << "time_s,outcome,points,overlap,keep_ratio,iterations,residual_mean_mm,residual_q50_mm,"
          "residual_q_overlap_mm,constraint_translation,constraint_rotation,reference_id,"
-         "reference_updated,sent,reading_error_m,icp_error_m,weak_directions\n";
+         "reference_updated,sent,reading_error_m,icp_error_m,weak_directions,reference_returned,"
+         "became_keyframe\n";
     const std::int64_t t0 = r.truth.empty() ? 0 : r.truth.front().time_ns;
     for (const AicpSweepRecord& s : r.aicp_sweeps) {
       const aicp::AicpResult& a = s.result;
@@ -330,7 +333,8 @@ void write_run_files(const std::string& dir, const ReportContext& ctx, const Run
         << 1e3 * a.residual_q_overlap_m << "," << a.constraint_translation << ","
         << a.constraint_rotation << "," << a.reference_id << "," << (a.reference_updated ? 1 : 0)
         << "," << (s.sent() ? 1 : 0) << "," << s.reading_error_m << "," << s.icp_error_m << ","
-        << a.weak_directions << "\n";
+        << a.weak_directions << "," << (a.reference_returned ? 1 : 0) << ","
+        << (a.became_keyframe ? 1 : 0) << "\n";
     }
     if (!f.flush()) throw std::runtime_error("cannot write " + d + "/aicp_sweeps.csv");
   }

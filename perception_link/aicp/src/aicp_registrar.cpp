@@ -37,6 +37,7 @@ struct AicpRegistrar::Reference {
   Vec3 p_w_b = Vec3::Zero();
   MatchTarget target;
   OccupancyGrid grid;
+  int generation = 0;  // updates between it and the first reference
   Reference(std::uint32_t i, const Mat3& R, const Vec3& p, PointsWithNormals::Ptr points,
             double cell)
       : id(i), R_w_b(R), p_w_b(p), target(points), grid(*points, cell) {}
@@ -44,6 +45,7 @@ struct AicpRegistrar::Reference {
 
 struct AicpRegistrar::Candidate {
   std::uint32_t id = 0;
+  int generation = 0;             // its reference's, plus one
   Mat3 R_w_b = Mat3::Identity();  // its corrected base pose
   Vec3 p_w_b = Vec3::Zero();
   Points::Ptr points;  // filtered, aligned, in the world frame
@@ -101,9 +103,60 @@ bool AicpRegistrar::promote_last_aligned() {
   if (!last_aligned_) return false;
   std::unique_ptr<Reference> promoted = make_reference(
       last_aligned_->id, last_aligned_->R_w_b, last_aligned_->p_w_b, *last_aligned_->points);
+  const int generation = last_aligned_->generation;
   last_aligned_.reset();
   if (!promoted) return false;
-  reference_ = std::move(promoted);
+  promoted->generation = generation;
+  replace_reference(std::move(promoted));
+  return true;
+}
+
+Vec3 AicpRegistrar::sensor_of(const Reference& r) const {
+  return r.p_w_b + r.R_w_b * geometry_.t_base_spindle;
+}
+
+void AicpRegistrar::replace_reference(std::unique_ptr<Reference> next) {
+  if (reference_ && params_.kept_references > 0) {
+    if (kept_.size() >= static_cast<std::size_t>(params_.kept_references)) {
+      // The one farthest from the new reference goes (the first of them: the oldest).
+      const Vec3 here = sensor_of(*next);
+      const auto far =
+          std::max_element(kept_.begin(), kept_.end(), [&](const auto& a, const auto& b) {
+            return (sensor_of(*a) - here).norm() < (sensor_of(*b) - here).norm();
+          });
+      kept_.erase(far);
+    }
+    kept_.push_back(std::move(reference_));
+  }
+  reference_ = std::move(next);
+}
+
+bool AicpRegistrar::return_to_kept(const Points& points, const Vec3& reading_sensor) {
+  // The kept reference nearest the reading, if it is nearer than the current one by more than
+  // the hysteresis and overlaps the reading by return_overlap or more.
+  double nearest = (sensor_of(*reference_) - reading_sensor).norm() - params_.return_hysteresis_m;
+  auto best = kept_.end();
+  for (auto k = kept_.begin(); k != kept_.end(); ++k) {
+    const Reference& r = **k;
+    const double d = (sensor_of(r) - reading_sensor).norm();
+    if (d >= nearest) continue;
+    if (overlap(points, reading_sensor, r.grid, r.R_w_b, r.p_w_b, geometry_, params_) <
+        params_.return_overlap)
+      continue;
+    nearest = d;
+    best = k;
+  }
+  if (best == kept_.end()) return false;
+  std::unique_ptr<Reference> back = std::move(*best);
+  kept_.erase(best);
+  replace_reference(std::move(back));
+  return true;
+}
+
+bool AicpRegistrar::far_from_every_reference(const Vec3& sensor) const {
+  if ((sensor_of(*reference_) - sensor).norm() < params_.keyframe_spacing_m) return false;
+  for (const auto& r : kept_)
+    if ((sensor_of(*r) - sensor).norm() < params_.keyframe_spacing_m) return false;
   return true;
 }
 
@@ -144,6 +197,7 @@ AicpOutcome AicpRegistrar::align_once(const PointsWithNormals& points, const Wea
 AicpOutcome AicpRegistrar::align(const PointsWithNormals& points, const Reading& reading,
                                  AicpResult& res, IcpResult& icp) const {
   res.reference_id = reference_->id;
+  res.reference_generation = reference_->generation;
   res.keep_ratio = std::clamp(res.overlap, params_.trim_min, params_.trim_max);
   res.iterations = 0;
   res.weak_directions = 0;
@@ -208,10 +262,13 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
         make_reference(next_id_, reading.R_w_b, reading.p_w_b, *voxels);
     if (!ref) return res;  // too few points with a normal: kTooFewPoints
     ++next_id_;
-    reference_ = std::move(ref);
+    // A reset's cloud is placed with the estimator's pose: one more step from the first.
+    ref->generation = reference_ ? reference_->generation + 1 : 0;
+    replace_reference(std::move(ref));
     last_aligned_.reset();
     res.outcome = outcome;
     res.reference_id = reference_->id;
+    res.reference_generation = reference_->generation;
     return res;
   };
   if (!reference_) return become_reference(AicpOutcome::kReferenceSet);
@@ -230,6 +287,9 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     return overlap(points, reading_sensor, reference_->grid, reference_->R_w_b, reference_->p_w_b,
                    geometry_, params_);
   };
+  if (return_to_kept(points, reading_sensor)) {
+    res.reference_updated = res.reference_returned = true;
+  }
   res.overlap = omega();
   if (res.overlap < params_.reference_update_overlap) {
     // Forced reference update: the latest successfully aligned cloud (paper §V-C).
@@ -280,6 +340,8 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   if (res.weak_directions > 0) return res;
   auto candidate = std::make_unique<Candidate>();
   candidate->id = next_id_++;
+  candidate->generation = reference_->generation + 1;
+  res.cloud_id = candidate->id;
   candidate->R_w_b = res.R_w_b;
   candidate->p_w_b = res.p_w_b;
   candidate->points.reset(new Points(*voxels));
@@ -290,6 +352,11 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     p.z = static_cast<float>(q.z());
   }
   last_aligned_ = std::move(candidate);
+  // A keyframe: this cloud becomes the reference now if it was taken farther than the spacing
+  // from every reference (kept or current), so that the next readings are aligned to a near one.
+  if (params_.kept_references > 0 && params_.keyframe_spacing_m > 0.0 &&
+      far_from_every_reference(res.p_w_b + res.R_w_b * geometry_.t_base_spindle))
+    res.became_keyframe = promote_last_aligned();
   return res;
 }
 

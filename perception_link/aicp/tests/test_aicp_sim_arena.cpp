@@ -488,6 +488,73 @@ const sim::World& two_rooms() {
   return w;
 }
 
+TEST(AicpSimArena, KeyframesKeepTheReferenceNearTheRobot) {
+  // Walking 16 m along the hall and back (turned round), a sweep every 2 m, each placed 8 cm and
+  // 1.5 deg off. With the paper's single reference every sweep is aligned to the first one, up
+  // to 16 m away. With keyframes (AicpParams::kept_references) a sweep aligned in full 4 m or
+  // more from every reference becomes one, each sweep is aligned to a reference at most 6 m
+  // away (the spacing, a sweep's 2 m step and the hysteresis), and on the way back to those
+  // taken on the way out, the last to the first, and no pose is reported wrong.
+  // (Here a single reference aligns these sweeps well too; what keyframes gain on a walking
+  // robot, whose poses drift between sweeps, is Experiment 2's figures in docs/aicp.md.)
+  const sim::World& w = industrial();
+  std::vector<double> xs;
+  for (double x = 0.0; x <= 16.0; x += 2.0) xs.push_back(x);
+  for (double x = 14.0; x >= 0.0; x -= 2.0) xs.push_back(x);
+  for (const int kept : {0, 8}) {
+    AicpParams params;
+    params.kept_references = kept;
+    AicpRegistrar reg(geometry_of({}), params);
+    std::uint64_t seed = 100;
+    std::uint32_t first_id = 0, last_id = 0;
+    int keyframes = 0, returns = 0;
+    double farthest_reference = 0.0;
+    std::vector<std::pair<std::uint32_t, double>> taken_at;  // cloud id, x
+    std::vector<Trial> trials;
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const bool back = i > xs.size() / 2;
+      const Pose truth = standing(w, xs[i], 0.2, back ? 180.0 : 8.0);
+      // The first sweep, the reference, where the estimator's world is (as in run_trials).
+      const Pose guess =
+          i == 0 ? truth : with_error(truth, kSmallRotationError, kSmallTranslationError);
+      const AicpResult r = reg.process(placed_with(true_sweep(w, truth, seed++), truth, guess));
+      char what[64];
+      std::snprintf(what, sizeof what, "kept %d, %s %4.1f m", kept, back ? "back" : "out", xs[i]);
+      print(what, r, truth);
+      if (i == 0) {
+        ASSERT_EQ(r.outcome, AicpOutcome::kReferenceSet);
+        first_id = r.reference_id;
+        taken_at.emplace_back(r.reference_id, xs[i]);
+        continue;
+      }
+      trials.push_back({xs[i], back ? 180.0 : 8.0, r, truth});
+      if (r.outcome != AicpOutcome::kAligned) continue;
+      returns += r.reference_returned ? 1 : 0;
+      keyframes += r.became_keyframe ? 1 : 0;
+      last_id = r.reference_id;
+      for (const auto& [id, x] : taken_at)
+        if (id == r.reference_id)
+          farthest_reference = std::max(farthest_reference, std::abs(x - xs[i]));
+      if (r.weak_directions == 0) taken_at.emplace_back(r.cloud_id, xs[i]);
+    }
+    std::printf("kept %d: %d keyframes, %d returns, the reference at most %.0f m from the sweep\n",
+                kept, keyframes, returns, farthest_reference);
+    if (kept == 0) {
+      // Not judged: 14 m out, the single reference's partial alignment is 32 cm off along the
+      // hall, past the 25 cm it reports there.
+      EXPECT_EQ(keyframes + returns, 0);
+      EXPECT_GE(farthest_reference, 14.0);
+    } else {
+      const Verdicts v = judge(trials);  // never a wrong pose
+      EXPECT_LE(v.refused, 1);
+      EXPECT_GE(keyframes, 3);
+      EXPECT_GE(returns, 2);
+      EXPECT_LE(farthest_reference, 6.0);
+      EXPECT_EQ(last_id, first_id);
+    }
+  }
+}
+
 /// Omega three ways for a reading and a reference each cast from its true pose: by the cells
 /// alone, with the facing test (what the registrar uses), and the truth: the share of the
 /// reading's points that the reference's sensor sees from where it stood (a ray from it to the

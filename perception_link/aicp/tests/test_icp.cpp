@@ -158,30 +158,53 @@ TEST(AicpRegistrar, RefusesAWrongInitialGuess) {
 }
 
 TEST(AicpRegistrar, ForcedReferenceUpdateTakesTheLatestAlignedCloud) {
-  AicpRegistrar reg(LidarGeometry{}, AicpParams{});
-  EXPECT_EQ(reg.process(reading_at(*test::room(kNoise, 1))).outcome, AicpOutcome::kReferenceSet);
-  // Far away (no overlap) and nothing aligned yet: the reading becomes the reference.
-  const Points::Ptr far = test::transformed(*test::room(kNoise, 4), Mat3::Identity(), {40, 0, 0});
-  Reading r = reading_at(*far);
-  r.p_w_b = Vec3(40, 0, 0);
-  const AicpResult reset = reg.process(r);
-  EXPECT_EQ(reset.outcome, AicpOutcome::kReferenceReset);
-  EXPECT_LT(reset.overlap, 0.11);
-  Reading r2 =
-      reading_at(*test::transformed(*test::room(kNoise, 5), Mat3::Identity(), {40.1, 0, 0}));
-  r2.p_w_b = Vec3(40, 0, 0);
-  const AicpResult aligned = reg.process(r2);
-  ASSERT_EQ(aligned.outcome, AicpOutcome::kAligned)
-      << outcome_name(aligned.outcome) << " mean " << aligned.residual_mean_m << " q50 "
-      << aligned.residual_q50_m << " qO " << aligned.residual_q_overlap_m << " overlap "
-      << aligned.overlap << " it " << aligned.iterations << " kept " << aligned.kept;
-  EXPECT_EQ(aligned.reference_id, reset.reference_id);
-  EXPECT_NEAR(aligned.p_w_b.x(), 39.9, 0.01);  // the reading was 0.1 m off
-  // Back at the start: overlap 0, so the reference becomes the cloud aligned just now.
-  const AicpResult back = reg.process(reading_at(*test::room(kNoise, 6)));
-  EXPECT_TRUE(back.reference_updated);
-  EXPECT_NE(back.reference_id, reset.reference_id);
-  EXPECT_NE(back.outcome, AicpOutcome::kAligned);
+  // Without kept references (the paper's single reference), and with them: walking back to the
+  // start, the reading is aligned to the first reference again instead of to the latest one.
+  for (const int kept : {0, 8}) {
+    SCOPED_TRACE(kept);
+    AicpParams params;
+    params.kept_references = kept;
+    AicpRegistrar reg(LidarGeometry{}, params);
+    const AicpResult first = reg.process(reading_at(*test::room(kNoise, 1)));
+    EXPECT_EQ(first.outcome, AicpOutcome::kReferenceSet);
+    EXPECT_EQ(first.reference_generation, 0);
+    // Far away (no overlap) and nothing aligned yet: the reading becomes the reference.
+    const Points::Ptr far = test::transformed(*test::room(kNoise, 4), Mat3::Identity(), {40, 0, 0});
+    Reading r = reading_at(*far);
+    r.p_w_b = Vec3(40, 0, 0);
+    const AicpResult reset = reg.process(r);
+    EXPECT_EQ(reset.outcome, AicpOutcome::kReferenceReset);
+    EXPECT_LT(reset.overlap, 0.11);
+    EXPECT_EQ(reset.reference_generation, 1);
+    Reading r2 =
+        reading_at(*test::transformed(*test::room(kNoise, 5), Mat3::Identity(), {40.1, 0, 0}));
+    r2.p_w_b = Vec3(40, 0, 0);
+    const AicpResult aligned = reg.process(r2);
+    ASSERT_EQ(aligned.outcome, AicpOutcome::kAligned)
+        << outcome_name(aligned.outcome) << " mean " << aligned.residual_mean_m << " q50 "
+        << aligned.residual_q50_m << " qO " << aligned.residual_q_overlap_m << " overlap "
+        << aligned.overlap << " it " << aligned.iterations << " kept " << aligned.kept;
+    EXPECT_EQ(aligned.reference_id, reset.reference_id);
+    EXPECT_FALSE(aligned.reference_returned);    // the first one overlaps nothing here
+    EXPECT_NEAR(aligned.p_w_b.x(), 39.9, 0.01);  // the reading was 0.1 m off
+    // Back at the start, 5 cm off.
+    const AicpResult back =
+        reg.process(reading_with_error(*test::room(kNoise, 6), Mat3::Identity(), {0.05, 0, 0}));
+    EXPECT_TRUE(back.reference_updated);
+    EXPECT_NE(back.reference_id, reset.reference_id);
+    if (kept == 0) {
+      // Overlap 0 with the reference at 40 m: it becomes the cloud aligned just now, which
+      // overlaps nothing either.
+      EXPECT_FALSE(back.reference_returned);
+      EXPECT_NE(back.outcome, AicpOutcome::kAligned);
+      continue;
+    }
+    ASSERT_EQ(back.outcome, AicpOutcome::kAligned) << outcome_name(back.outcome);
+    EXPECT_TRUE(back.reference_returned);
+    EXPECT_EQ(back.reference_id, first.reference_id);
+    EXPECT_EQ(back.reference_generation, 0);
+    EXPECT_LT(back.p_w_b.norm(), 0.005);
+  }
 }
 
 /// Boards 0.15 m in front of walls or above the floor: things that appear in a room after its

@@ -41,7 +41,8 @@ LidarAicpLoop::LidarAicpLoop(aicp::LidarDatasetReader& reader, const aicp::AicpP
     std::fprintf(csv_,
                  "capture_ns,outcome,overlap,residual_mean_m,residual_q50_m,residual_q_overlap_m,"
                  "iterations,points,kept,reference_id,reference_updated,correction_m,"
-                 "correction_deg,x,y,z,qw,qx,qy,qz,ms,correction_id,weak_directions\n");
+                 "correction_deg,x,y,z,qw,qx,qy,qz,ms,correction_id,weak_directions,"
+                 "reference_returned,became_keyframe\n");
   }
 }
 
@@ -129,7 +130,12 @@ void LidarAicpLoop::process_sweep() {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ++counters_.outcomes[static_cast<std::size_t>(res.outcome)];
-  if (res.reference_updated) ++counters_.forced_updates;
+  if (res.reference_returned) {
+    ++counters_.returns;
+  } else if (res.reference_updated) {
+    ++counters_.forced_updates;
+  }
+  if (res.became_keyframe) ++counters_.keyframes;
   const bool tried = res.outcome != aicp::AicpOutcome::kReferenceSet &&
                      res.outcome != aicp::AicpOutcome::kReferenceReset &&
                      res.outcome != aicp::AicpOutcome::kTooFewPoints &&
@@ -174,12 +180,13 @@ void LidarAicpLoop::process_sweep() {
     const Eigen::Quaterniond q = Eigen::Quaterniond(R).normalized();
     std::fprintf(csv_,
                  "%lld,%s,%.4f,%.5f,%.5f,%.5f,%d,%d,%d,%u,%d,%.4f,%.4f,%.6f,%.6f,%.6f,%.9f,%.9f,"
-                 "%.9f,%.9f,%.2f,%u,%d\n",
+                 "%.9f,%.9f,%.2f,%u,%d,%d,%d\n",
                  static_cast<long long>(res.capture_ns), aicp::outcome_name(res.outcome),
                  res.overlap, res.residual_mean_m, res.residual_q50_m, res.residual_q_overlap_m,
                  res.iterations, res.points, res.kept, res.reference_id,
                  res.reference_updated ? 1 : 0, correction_m, correction_deg, p.x(), p.y(), p.z(),
-                 q.w(), q.x(), q.y(), q.z(), ms, id, res.weak_directions);
+                 q.w(), q.x(), q.y(), q.z(), ms, id, res.weak_directions,
+                 res.reference_returned ? 1 : 0, res.became_keyframe ? 1 : 0);
     std::fflush(csv_);
   }
 }
@@ -194,16 +201,18 @@ void LidarAicpLoop::print_summary(std::FILE* out) const {
   auto n = [this](aicp::AicpOutcome o) {
     return ull(counters_.outcomes[static_cast<std::size_t>(o)]);
   };
-  std::fprintf(out,
-               "aicp: sweeps %llu, aligned %llu, reference set %llu, reference reset %llu, "
-               "refused: residual too high %llu, degenerate %llu, no matches %llu, too few points "
-               "%llu, invalid %llu; forced reference updates %llu; partial alignments %llu\n",
-               ull(counters_.sweeps), n(aicp::AicpOutcome::kAligned),
-               n(aicp::AicpOutcome::kReferenceSet), n(aicp::AicpOutcome::kReferenceReset),
-               n(aicp::AicpOutcome::kResidualTooHigh), n(aicp::AicpOutcome::kDegenerate),
-               n(aicp::AicpOutcome::kNoMatches), n(aicp::AicpOutcome::kTooFewPoints),
-               n(aicp::AicpOutcome::kInvalidInput), ull(counters_.forced_updates),
-               ull(counters_.partial));
+  std::fprintf(
+      out,
+      "aicp: sweeps %llu, aligned %llu, reference set %llu, reference reset %llu, "
+      "refused: residual too high %llu, degenerate %llu, no matches %llu, too few points "
+      "%llu, invalid %llu; forced reference updates %llu; keyframes %llu; returns to a kept "
+      "reference %llu; partial alignments %llu\n",
+      ull(counters_.sweeps), n(aicp::AicpOutcome::kAligned), n(aicp::AicpOutcome::kReferenceSet),
+      n(aicp::AicpOutcome::kReferenceReset), n(aicp::AicpOutcome::kResidualTooHigh),
+      n(aicp::AicpOutcome::kDegenerate), n(aicp::AicpOutcome::kNoMatches),
+      n(aicp::AicpOutcome::kTooFewPoints), n(aicp::AicpOutcome::kInvalidInput),
+      ull(counters_.forced_updates), ull(counters_.keyframes), ull(counters_.returns),
+      ull(counters_.partial));
   if (!ms_.empty()) {
     std::vector<double> s = ms_;
     std::sort(s.begin(), s.end());

@@ -65,6 +65,17 @@ struct AicpParams {
   // overlap is still far above 11 %: without this, every sweep there is refused and the
   // estimator drifts until the overlap rule fires.
   bool reference_update_on_refusal = true;
+  // A map of keyframes: references replaced by an update are kept (at most this many; 0: the
+  // paper's single reference, replaced by the forced update only). Each reading is aligned to the
+  // kept reference nearest it if that one is nearer than the current by return_hysteresis_m and
+  // overlaps it by return_overlap or more; an aligned cloud taken keyframe_spacing_m or more from
+  // every reference becomes one at once. Walking back over ground already mapped, the readings
+  // are aligned to the references taken there before, and the chain of updates (each one adds
+  // its ICP's error) grows with the distance from the first, not with the time walked.
+  int kept_references = 8;
+  double return_overlap = 0.5;
+  double return_hysteresis_m = 1.0;
+  double keyframe_spacing_m = 4.0;
   // Place a sweep's lines with the odometry position (the published velocity integrated,
   // OdometryTrack) and move the cloud into the world by the published pose at its end: a
   // correction applied during the sweep (a VO window, an AICP pose) makes the published position

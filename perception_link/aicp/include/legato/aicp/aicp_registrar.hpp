@@ -3,9 +3,12 @@
 // the estimator's pose, with the outlier filter tuned by the overlap; the alignment is accepted
 // by the success tests of eq. 7-9 and an alignability check; when the overlap falls below 11 %
 // (or, with reference_update_on_refusal, when eq. 7-9 refuse a reading) the reference is replaced
-// by the latest successfully aligned cloud.
+// by the latest successfully aligned cloud. Beyond the paper, replaced references are kept as
+// keyframes (AicpParams::kept_references): a cloud aligned far from every reference becomes one,
+// and a reading is aligned to the kept one nearest it.
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "legato/aicp/aicp_params.hpp"
 #include "legato/aicp/lidar_geometry.hpp"
@@ -46,8 +49,14 @@ struct AicpResult {
   /// partial_alignment): the covariance there is weak_direction_sigma_m. 0 for a full one.
   int weak_directions = 0;
   Mat3 weak_axes = Mat3::Identity();
-  bool reference_updated = false;  // the reference was replaced before this alignment
+  bool reference_updated = false;   // the reference was replaced before this alignment
+  bool reference_returned = false;  // ... by the kept one nearest the reading (return_overlap)
+  bool became_keyframe = false;     // kAligned: this cloud is the reference from now on
   std::uint32_t reference_id = 0;
+  /// kAligned in full: this cloud's id, the reference_id of later readings if it becomes the
+  /// reference (a forced update or a keyframe).
+  std::uint32_t cloud_id = 0;
+  int reference_generation = 0;  // updates between the reference and the first one
   /// kAligned: the base pose at capture_ns in the world, its covariance ([position, rotation
   /// vector as a base-frame perturbation]), and the correction applied to the estimator's pose.
   Mat3 R_w_b = Mat3::Identity();
@@ -74,6 +83,16 @@ class AicpRegistrar {
                                             const Points& points) const;
   /// The latest aligned cloud as the reference; false (reference kept) if there is none.
   bool promote_last_aligned();
+  /// `next` becomes the reference; the one it replaces is kept (AicpParams::kept_references;
+  /// when full, the one farthest from `next` goes).
+  void replace_reference(std::unique_ptr<Reference> next);
+  /// The kept reference nearest the reading's sensor becomes the reference, if it is nearer than
+  /// the current one by more than return_hysteresis_m and overlaps the reading (its points) by
+  /// return_overlap or more.
+  bool return_to_kept(const Points& points, const Vec3& reading_sensor);
+  /// Whether `sensor` is at least keyframe_spacing_m from every reference's sensor.
+  [[nodiscard]] bool far_from_every_reference(const Vec3& sensor) const;
+  [[nodiscard]] Vec3 sensor_of(const Reference& r) const;
   /// ICP of the reading against the reference and the tests of eq. 7-9 and alignability, and a
   /// partial alignment when only translation is weak (AicpParams::partial_alignment); fills res's
   /// figures and returns its outcome (kAligned or why not).
@@ -86,7 +105,8 @@ class AicpRegistrar {
   LidarGeometry geometry_;
   AicpParams params_;
   std::unique_ptr<Reference> reference_;
-  std::unique_ptr<Candidate> last_aligned_;  // the latest successfully aligned reading
+  std::vector<std::unique_ptr<Reference>> kept_;  // replaced references, oldest first
+  std::unique_ptr<Candidate> last_aligned_;       // the latest successfully aligned reading
   std::uint32_t next_id_ = 1;
 };
 

@@ -41,6 +41,8 @@ struct LidarAicpCounters {
   std::uint64_t sweeps = 0;
   std::uint64_t outcomes[8] = {};  // by aicp::AicpOutcome
   std::uint64_t forced_updates = 0;
+  std::uint64_t returns = 0;       // to a kept reference nearer the sweep (keyframes)
+  std::uint64_t keyframes = 0;     // aligned sweeps that became the reference
   std::uint64_t partial = 0;       // aligned in part (AicpParams::partial_alignment)
   std::uint64_t pose_outages = 0;  // runs of lines the pose source did not cover
   std::uint64_t sent = 0, send_full = 0;
