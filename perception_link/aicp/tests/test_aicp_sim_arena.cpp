@@ -216,6 +216,25 @@ class Uniform {
   std::uint64_t s_;
 };
 
+/// How crates are scattered: along x within +-jitter of each station, across at |y| in
+/// [y_min, y_max], half-sizes in [half_min, half_max], heights in [h_min, h_max].
+struct CrateScatter {
+  double jitter, y_min, y_max, half_min, half_max, h_min, h_max;
+};
+
+/// A crate either side of the lane at station x, turned by any angle (the draws in a fixed
+/// order: the same world on every standard library).
+void add_crate_pair(sim::WorldSpec& spec, Uniform& u, double x, const CrateScatter& c) {
+  for (double side : {-1.0, 1.0}) {
+    const double cx = x + u.in(-c.jitter, c.jitter);
+    const double cy = side * u.in(c.y_min, c.y_max);
+    const double hx = u.in(c.half_min, c.half_max), hy = u.in(c.half_min, c.half_max);
+    const double h = u.in(c.h_min, c.h_max);
+    spec.boxes.push_back({Vec3(cx - hx, cy - hy, 0.0), Vec3(cx + hx, cy + hy, h),
+                          sim::Texture::kMetal, u.in(0.0, std::numbers::pi / 2.0)});
+  }
+}
+
 /// An open storage yard, 44 x 16 m without a roof: a warehouse wall along one side, lamp posts
 /// along the other, and crates at every angle either side of a lane along x. Unlike the
 /// industrial hall's axis-aligned faces, faces of many orientations are seen from both ends of
@@ -236,15 +255,8 @@ const sim::World& storage_yard() {
       spec.boxes.push_back(
           {Vec3(x, -7.6, 0.0), Vec3(x + 0.2, -7.4, 5.0), sim::Texture::kMetal, 0.4});
     Uniform u(2017);
-    for (double x = -3.0; x < 39.0; x += 2.6) {
-      for (double side : {-1.0, 1.0}) {
-        const double cx = x + u.in(-0.8, 0.8);
-        const double cy = side * u.in(2.2, 7.0);
-        const double hx = u.in(0.25, 0.9), hy = u.in(0.25, 0.9), h = u.in(0.4, 2.6);
-        spec.boxes.push_back({Vec3(cx - hx, cy - hy, 0.0), Vec3(cx + hx, cy + hy, h),
-                              sim::Texture::kMetal, u.in(0.0, std::numbers::pi / 2.0)});
-      }
-    }
+    for (double x = -3.0; x < 39.0; x += 2.6)
+      add_crate_pair(spec, u, x, {0.8, 2.2, 7.0, 0.25, 0.9, 0.4, 2.6});
     return spec;
   }());
   return w;
@@ -473,16 +485,8 @@ const sim::World& two_rooms() {
     spec.boxes.push_back(
         {Vec3(-8.0 - t, -5.0 - t, h), Vec3(10.0 + t, 5.0 + t, h + t), sim::Texture::kCeiling});
     Uniform u(4242);
-    for (double x = -7.2; x < 9.5; x += 1.9) {
-      if (std::abs(x - 0.1) < 1.0) continue;
-      for (double side : {-1.0, 1.0}) {
-        const double cx = x + u.in(-0.5, 0.5);
-        const double cy = side * u.in(1.8, 4.2);
-        const double hx = u.in(0.2, 0.6), hy = u.in(0.2, 0.6), hz = u.in(0.4, 2.0);
-        spec.boxes.push_back({Vec3(cx - hx, cy - hy, 0.0), Vec3(cx + hx, cy + hy, hz),
-                              sim::Texture::kMetal, u.in(0.0, std::numbers::pi / 2.0)});
-      }
-    }
+    for (double x = -7.2; x < 9.5; x += 1.9)
+      if (std::abs(x - 0.1) >= 1.0) add_crate_pair(spec, u, x, {0.5, 1.8, 4.2, 0.2, 0.6, 0.4, 2.0});
     return spec;
   }());
   return w;
