@@ -24,12 +24,6 @@ std::uint16_t port(const Value& v) {
   return static_cast<std::uint16_t>(p);
 }
 
-bool boolean(const Value& v) {
-  const std::string s = v.string();
-  if (s != "true" && s != "false") v.fail("must be true or false");
-  return s == "true";
-}
-
 }  // namespace
 
 link::LinkConfig read_link_section(const MapReader& top, const std::string& config_file) {
@@ -39,7 +33,7 @@ link::LinkConfig read_link_section(const MapReader& top, const std::string& conf
                "state_rate_hz", "heartbeat_rate_hz", "health_rate_hz", "clock", "resend_interval_s",
                "resend_timeout_s", "thread_priority", "receive_batch", "receive_buffer_bytes"});
   link::LinkConfig c;
-  if (auto v = m.find("enabled")) c.enabled = boolean(*v);
+  c.enabled = m.boolean_or("enabled", c.enabled);
   if (auto v = m.find("bind_address")) c.bind_address = ipv4(*v);
   if (auto v = m.find("bind_port")) c.bind_port = port(*v);
   if (auto v = m.find("peer_address")) c.peer_address = ipv4(*v);
@@ -62,7 +56,7 @@ link::LinkConfig read_link_section(const MapReader& top, const std::string& conf
       v->fail("must be blake2b or hmac-sha256, got '" + a + "'");
     }
   }
-  if (auto v = m.find("allow_unauthenticated")) c.allow_unauthenticated = boolean(*v);
+  c.allow_unauthenticated = m.boolean_or("allow_unauthenticated", c.allow_unauthenticated);
   if (auto v = m.find("source_id")) {
     const long long id = v->integer();
     if (id < 0 || id > 65535) v->fail("must be in [0, 65535]");

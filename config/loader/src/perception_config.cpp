@@ -68,14 +68,6 @@ void read_vo(const MapReader& m, PerceptionConfig& c) {
     m.fail_at("keyframe_min_inliers", "must be at least min_inliers");
 }
 
-bool boolean_or(const MapReader& m, std::string_view key, bool fallback) {
-  const auto v = m.find(key);
-  if (!v) return fallback;
-  const std::string s = v->string();
-  if (s != "true" && s != "false") v->fail("must be true or false");
-  return s == "true";
-}
-
 void read_aicp(const MapReader& m, aicp::AicpParams& p) {
   p.min_range_m = m.number_or("min_range_m", p.min_range_m, Bound::kNonNegative);
   p.max_range_m = m.number_or("max_range_m", p.max_range_m, Bound::kPositive);
@@ -102,7 +94,7 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
     m.fail_at("trim_max", "needs 0 < trim_min <= trim_max <= 1");
   p.alpha_m = m.number_or("alpha_m", p.alpha_m, Bound::kPositive);
   p.min_constraint = m.number_or("min_constraint", p.min_constraint, Bound::kUnitInterval);
-  p.partial_alignment = boolean_or(m, "partial_alignment", p.partial_alignment);
+  p.partial_alignment = m.boolean_or("partial_alignment", p.partial_alignment);
   p.weak_direction_sigma_m =
       m.number_or("weak_direction_sigma_m", p.weak_direction_sigma_m, Bound::kPositive);
   p.partial_max_correction_m =
@@ -114,18 +106,18 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
   p.partial_max_disagreement_rad =
       m.number_or("partial_max_disagreement_rad", p.partial_max_disagreement_rad, Bound::kPositive);
   p.overlap_cell_m = m.number_or("overlap_cell_m", p.overlap_cell_m, Bound::kPositive);
-  p.overlap_facing_sensor = boolean_or(m, "overlap_facing_sensor", p.overlap_facing_sensor);
+  p.overlap_facing_sensor = m.boolean_or("overlap_facing_sensor", p.overlap_facing_sensor);
   p.reference_update_overlap =
       m.number_or("reference_update_overlap", p.reference_update_overlap, Bound::kUnitInterval);
   p.reference_update_on_refusal =
-      boolean_or(m, "reference_update_on_refusal", p.reference_update_on_refusal);
+      m.boolean_or("reference_update_on_refusal", p.reference_update_on_refusal);
   p.kept_references = whole(m, "kept_references", p.kept_references, 0, 64);
   p.return_overlap = m.number_or("return_overlap", p.return_overlap, Bound::kUnitInterval);
   p.return_hysteresis_m =
       m.number_or("return_hysteresis_m", p.return_hysteresis_m, Bound::kNonNegative);
   p.keyframe_spacing_m =
       m.number_or("keyframe_spacing_m", p.keyframe_spacing_m, Bound::kNonNegative);
-  p.place_with_odometry = boolean_or(m, "place_with_odometry", p.place_with_odometry);
+  p.place_with_odometry = m.boolean_or("place_with_odometry", p.place_with_odometry);
   p.covariance_inflation =
       m.number_or("covariance_inflation", p.covariance_inflation, Bound::kPositive);
   p.min_sigma_position_m =

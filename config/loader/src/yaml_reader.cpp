@@ -164,6 +164,12 @@ std::string Value::string() const {
   return node_.Scalar();
 }
 
+bool Value::boolean() const {
+  const std::string s = string();
+  if (s != "true" && s != "false") fail("must be true or false");
+  return s == "true";
+}
+
 std::vector<Value> Value::list() const {
   if (!node_.IsSequence()) fail("expected a list, got " + describe());
   std::vector<Value> items;
@@ -288,6 +294,11 @@ double MapReader::number_or(std::string_view key, double fallback, Bound bound) 
 }
 
 double MapReader::number(std::string_view key, Bound bound) const { return get(key).number(bound); }
+
+bool MapReader::boolean_or(std::string_view key, bool fallback) const {
+  if (std::optional<Value> v = find(key)) return v->boolean();
+  return fallback;
+}
 
 void MapReader::fail_at(std::string_view key, const std::string& message) const {
   throw ConfigError(self_.file(), line_of(key), child_path(key), message);

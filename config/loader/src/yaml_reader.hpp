@@ -49,6 +49,8 @@ class Value {
   [[nodiscard]] long long integer() const;
   /// Any scalar, as text (null, lists and maps are refused).
   [[nodiscard]] std::string string() const;
+  /// The scalar true or false (any other text is refused).
+  [[nodiscard]] bool boolean() const;
   /// A list of exactly three finite numbers.
   [[nodiscard]] Vec3 vec3() const;
   /// A list of finite numbers of any length.
@@ -99,6 +101,8 @@ class MapReader {
   [[nodiscard]] double number_or(std::string_view key, double fallback, Bound bound) const;
   /// Required number.
   [[nodiscard]] double number(std::string_view key, Bound bound) const;
+  /// Optional true / false with a default.
+  [[nodiscard]] bool boolean_or(std::string_view key, bool fallback) const;
 
   /// Throws ConfigError at the line of `key` (or of the map if absent) with path of `key`.
   [[noreturn]] void fail_at(std::string_view key, const std::string& message) const;
