@@ -162,6 +162,10 @@ estimator:
     sigma_yaw_deg: 0.05729577951308232         # deg (= 1e-3 rad); yaw is defined by the start
     sigma_accel_bias: 0.02           # m/s^2, initial 1-sigma of the accelerometer bias
     sigma_gyro_bias: 1.0e-3          # rad/s, initial 1-sigma of the gyro bias
+    level_mount_from_feet: true      # level the IMU mount's roll/pitch from the stance feet at the
+                                     # end of the window: start on level ground (docs/tuning.md)
+    max_mount_correction_deg: 3.0    # deg: a feet plane tilted more from gravity is not applied
+    min_feet_spread_m: 0.1           # m: the stance feet must span a plane this wide
 
   contact:                       # probability that a foot is in contact, from its force f_z
     model: logistic                  # logistic: p = sigma(beta0 + beta1 f_z) | schmitt: 0/1

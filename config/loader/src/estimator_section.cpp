@@ -38,6 +38,11 @@ void read_init(const MapReader& m, InitParams& p) {
   if (auto v = m.find("sigma_yaw_deg")) p.sigma_yaw = deg_to_rad(v->number(Bound::kNonNegative));
   p.sigma_accel_bias = m.number_or("sigma_accel_bias", p.sigma_accel_bias, Bound::kNonNegative);
   p.sigma_gyro_bias = m.number_or("sigma_gyro_bias", p.sigma_gyro_bias, Bound::kNonNegative);
+  p.level_mount_from_feet = m.boolean_or("level_mount_from_feet", p.level_mount_from_feet);
+  if (auto v = m.find("max_mount_correction_deg")) {
+    p.max_mount_correction = deg_to_rad(v->number(Bound::kPositive));
+  }
+  p.min_feet_spread_m = m.number_or("min_feet_spread_m", p.min_feet_spread_m, Bound::kPositive);
 }
 
 void read_contact(const MapReader& m, ContactParams& p) {
@@ -154,9 +159,11 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
     p.imu_limits.max_specific_force =
         lim.number_or("max_specific_force", p.imu_limits.max_specific_force, Bound::kPositive);
   }
-  read_init(m.optional_map("init", {"stationary_duration_s", "max_gyro_std", "max_accel_std",
-                                    "sigma_position", "sigma_velocity", "sigma_roll_pitch_deg",
-                                    "sigma_yaw_deg", "sigma_accel_bias", "sigma_gyro_bias"}),
+  read_init(m.optional_map(
+                "init", {"stationary_duration_s", "max_gyro_std", "max_accel_std", "sigma_position",
+                         "sigma_velocity", "sigma_roll_pitch_deg", "sigma_yaw_deg",
+                         "sigma_accel_bias", "sigma_gyro_bias", "level_mount_from_feet",
+                         "max_mount_correction_deg", "min_feet_spread_m"}),
             p.init);
   read_contact(m.optional_map("contact", {"model", "beta0", "beta1", "schmitt_low_n",
                                           "schmitt_high_n", "impact_force_rate", "impact_hold_s"}),

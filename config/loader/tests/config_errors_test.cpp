@@ -241,6 +241,11 @@ TEST(ConfigErrors, ImpossibleEstimatorValues) {
                       kLineBiasMode, "estimator.imu_noise.gyro_noise_density", "must be >= 0");
   EXPECT_CONFIG_ERROR(load_error(with_estimator_line("init: {stationary_duration_s: 0}")),
                       kLineBiasMode, "estimator.init.stationary_duration_s", "must be > 0");
+  EXPECT_CONFIG_ERROR(load_error(with_estimator_line("init: {level_mount_from_feet: yes}")),
+                      kLineBiasMode, "estimator.init.level_mount_from_feet",
+                      "must be true or false");
+  EXPECT_CONFIG_ERROR(load_error(with_estimator_line("init: {max_mount_correction_deg: 0}")),
+                      kLineBiasMode, "estimator.init.max_mount_correction_deg", "must be > 0");
   EXPECT_CONFIG_ERROR(load_error(with_estimator_line("leg_odometry: {alpha: 1.5}")), kLineBiasMode,
                       "estimator.leg_odometry.alpha", "must be in [0, 1]");
   EXPECT_CONFIG_ERROR(load_error(with_estimator_line("leg_odometry: {beta: -0.1}")), kLineBiasMode,
@@ -367,6 +372,9 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     sigma_yaw_deg: 0.5
     sigma_accel_bias: 0.03
     sigma_gyro_bias: 0.002
+    level_mount_from_feet: true
+    max_mount_correction_deg: 2.0
+    min_feet_spread_m: 0.2
   contact:
     model: schmitt
     beta0: -5.0
@@ -410,6 +418,9 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_DOUBLE_EQ(p.init.sigma_yaw, 0.5 * kDeg);
   EXPECT_EQ(p.init.sigma_accel_bias, 0.03);
   EXPECT_EQ(p.init.sigma_gyro_bias, 0.002);
+  EXPECT_TRUE(p.init.level_mount_from_feet);
+  EXPECT_DOUBLE_EQ(p.init.max_mount_correction, 2.0 * kDeg);
+  EXPECT_EQ(p.init.min_feet_spread_m, 0.2);
   EXPECT_EQ(p.contact.model, ContactModel::kSchmittTrigger);
   EXPECT_EQ(p.contact.beta0, -5.0);
   EXPECT_EQ(p.contact.beta1, 0.05);

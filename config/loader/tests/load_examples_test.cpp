@@ -127,6 +127,11 @@ TEST(HyqConfig, EstimatorSectionEqualsParamsDefaults) {
   EXPECT_DOUBLE_EQ(p.init.sigma_yaw, d.init.sigma_yaw);
   EXPECT_EQ(p.init.sigma_accel_bias, d.init.sigma_accel_bias);
   EXPECT_EQ(p.init.sigma_gyro_bias, d.init.sigma_gyro_bias);
+  // HyQ starts standing on level ground: its IMU mount is levelled from the feet (off by default).
+  EXPECT_TRUE(p.init.level_mount_from_feet);
+  EXPECT_FALSE(d.init.level_mount_from_feet);
+  EXPECT_DOUBLE_EQ(p.init.max_mount_correction, d.init.max_mount_correction);
+  EXPECT_EQ(p.init.min_feet_spread_m, d.init.min_feet_spread_m);
   EXPECT_EQ(p.contact.model, d.contact.model);
   EXPECT_EQ(p.contact.beta0, d.contact.beta0);
   EXPECT_EQ(p.contact.beta1, d.contact.beta1);

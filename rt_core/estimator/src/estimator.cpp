@@ -396,10 +396,11 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   gyro_bias_reference_ = r.gyro_bias;
 
   // World frame: x, y and yaw at the base's start; z = 0 on the ground under the stance feet.
+  observe_feet(joints, params_.nominal_dt_s);
+  level_mount(r.mean_specific_force);
   const Mat3 R_wi = r.orientation.toRotationMatrix();
   const Mat3 R_wb = R_wi * R_base_imu_.transpose();
   Vec3 p_wi = R_wb * t_base_imu_;  // base link at the origin
-  observe_feet(joints, params_.nominal_dt_s);
   double z_sum = 0.0;
   int n = 0;
   for (int l = 0; l < model_.num_legs; ++l) {
@@ -413,6 +414,26 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   status_ = EstimatorStatus::kRunning;
   head_step_kind_ = StepKind::kAnchor;
   predicted_ = to_base(filter_, 0);
+}
+
+void Estimator::level_mount(const Vec3& mean_specific_force) {
+  // The mounting starts as configured on every initialisation.
+  R_base_imu_ = model_.R_base_imu;
+  mount_levelling_ =
+      level_mount_from_feet(feet_, model_.num_legs, mean_specific_force, params_.init);
+  if (mount_levelling_.outcome == MountLevellingOutcome::kApplied) {
+    // R_imu_base(new) = E R_imu_base: the base's axes as the stance feet level them.
+    const Mat3& E = mount_levelling_.correction;
+    R_base_imu_ = R_base_imu_ * E.transpose();
+    for (FootObservation& f : feet_) {  // this tick's contact points, through the new mounting
+      f.position = E * f.position;
+      f.velocity = E * f.velocity;
+      f.velocity_covariance = E * f.velocity_covariance * E.transpose();
+    }
+  }
+  q_base_imu_ = Quat(R_base_imu_).normalized();
+  base_origin_in_imu_ = -(R_base_imu_.transpose() * t_base_imu_);
+  imu_axes_are_base_axes_ = R_base_imu_ == Mat3::Identity();
 }
 
 // ---------------------------------------------------------------------------------------------

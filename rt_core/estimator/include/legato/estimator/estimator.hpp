@@ -19,6 +19,7 @@
 #include "legato/estimator/history.hpp"
 #include "legato/estimator/imu_process_model.hpp"
 #include "legato/estimator/leg_odometry.hpp"
+#include "legato/estimator/mount_levelling.hpp"
 #include "legato/estimator/params.hpp"
 #include "legato/estimator/robot_model.hpp"
 #include "legato/estimator/samples.hpp"
@@ -109,6 +110,8 @@ class Estimator {
   [[nodiscard]] const std::array<FootObservation, kMaxLegs>& feet() const { return feet_; }
   [[nodiscard]] const RobotModel& model() const { return model_; }
   [[nodiscard]] const EstimatorParams& params() const { return params_; }
+  /// What the start-up levelling of the IMU mount did (InitParams::level_mount_from_feet).
+  [[nodiscard]] const MountLevelling& mount_levelling() const { return mount_levelling_; }
 
  private:
   void predict(const ImuSample& imu);
@@ -125,6 +128,7 @@ class Estimator {
   bool state_at(TimeNs t, NominalState& out) const;
   void finish_initialisation_if_ready(const JointSample& joints);
   void observe_feet(const JointSample& joints, double dt);
+  void level_mount(const Vec3& mean_specific_force);
   [[nodiscard]] BaseStateEstimate to_base(const FilterState& s, std::uint32_t flags) const;
 
   RobotModel model_;
@@ -136,6 +140,7 @@ class Estimator {
   Quat q_base_imu_;
   Vec3 base_origin_in_imu_;  // -R_base_imu^T t_base_imu
   bool imu_axes_are_base_axes_;
+  MountLevelling mount_levelling_;
 
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
   StaticInitializer initializer_;

@@ -50,6 +50,11 @@ struct InitParams {
   double sigma_yaw = 1e-3;         // rad (yaw is defined by the start, so small)
   double sigma_accel_bias = 0.02;  // m/s^2
   double sigma_gyro_bias = 1e-3;   // rad/s
+  // The IMU mount's roll and pitch levelled from the stance feet at the end of the window
+  // (mount_levelling.hpp): the robot must start on level ground. Off: the configured mounting.
+  bool level_mount_from_feet = false;
+  double max_mount_correction = 0.05235987755982989;  // rad (3 deg): a larger tilt is refused
+  double min_feet_spread_m = 0.1;                     // the stance feet must span a plane this wide
 };
 
 enum class ContactModel {
