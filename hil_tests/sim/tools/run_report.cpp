@@ -153,6 +153,15 @@ void print_tables(std::FILE* out, const ReportContext& ctx, const std::vector<Ru
                  static_cast<unsigned long long>(c.impacts));
   }
   for (const auto& r : runs) {
+    const MountLevelling& m = r.mount_levelling;
+    std::fprintf(out, "IMU mount %s: %s", r.imu.c_str(), mount_levelling_name(m.outcome));
+    if (m.outcome != MountLevellingOutcome::kOff)
+      std::fprintf(out, " (feet plane %.2f deg from gravity, %d feet)", m.angle_rad * 180.0 / M_PI,
+                   m.feet);
+    std::fprintf(out, "; base tilt from the truth after start-up %.2f deg\n",
+                 r.tilt_after_init_deg);
+  }
+  for (const auto& r : runs) {
     if (r.vo.frames == 0) continue;
     // The estimator counts the gated corrections of all sources: with AICP they are not the VO's.
     const auto gated_count = static_cast<unsigned long long>(r.counters.corrections_gated);
@@ -261,7 +270,11 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"realtime_factor\":" << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0)
         << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated
         << ",\"lo_forced\":" << c.lo_forced << ",\"feet_slip_rejected\":" << c.feet_slip_rejected
-        << ",\"impacts\":" << c.impacts << "}}";
+        << ",\"impacts\":" << c.impacts << "}"
+        << ",\"mount_levelling\":{\"outcome\":\"" << mount_levelling_name(r.mount_levelling.outcome)
+        << "\",\"angle_deg\":" << r.mount_levelling.angle_rad * 180.0 / M_PI
+        << ",\"feet\":" << r.mount_levelling.feet
+        << ",\"tilt_after_init_deg\":" << r.tilt_after_init_deg << "}}";
   }
   out << "]}\n";
   if (!out.flush()) throw std::runtime_error("cannot write " + path);

@@ -258,6 +258,10 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
           ++r.jumps;
         }
       }
+      if (r.running == 0) {
+        const Vec3 e = quat_log(smp.truth.orientation.conjugate() * r.published.orientation);
+        r.result.tilt_after_init_deg = std::hypot(e.x(), e.y()) * 180.0 / M_PI;
+      }
       ++r.running;
       r.sum_v2 += (r.published.velocity - smp.truth.velocity_base).squaredNorm();
       if (k % 10 == 0) {  // 100 Hz is plenty for 10 s windows and plots
@@ -351,6 +355,7 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     r.velocity_rms =
         run.running > 0 ? std::sqrt(run.sum_v2 / static_cast<double>(run.running)) : 0.0;
     r.counters = run.est->counters();
+    r.mount_levelling = run.est->mount_levelling();
     r.wall_s = wall;
     r.correction_magnitude_m = run.jumps > 0 ? run.sum_jumps / static_cast<double>(run.jumps) : 0.0;
     r.vo.pending = static_cast<long>(run.in_flight.size());

@@ -14,6 +14,7 @@
 
 #include "legato/config/load_config.hpp"
 #include "legato/estimator/counters.hpp"
+#include "legato/estimator/mount_levelling.hpp"
 #include "legato/eval/ddt.hpp"
 #include "legato/eval/trajectory_errors.hpp"
 #include "legato/sim/leg_errors.hpp"
@@ -86,6 +87,10 @@ struct RunResult {
   eval::PoseErrorSummary eq11_truth_world;
   double velocity_rms = 0.0;  // m/s, base frame
   EstimatorCounters counters;
+  /// The start-up levelling of the IMU mount (InitParams::level_mount_from_feet), and the true
+  /// base's tilt from the estimated one at the first running tick.
+  MountLevelling mount_levelling;
+  double tilt_after_init_deg = 0.0;
   VoRunStatistics vo;
   AicpRunStatistics aicp;
   std::vector<AicpSweepRecord> aicp_sweeps;  // IMU-LO-AICP, IMU-LO-VO-AICP: every sweep

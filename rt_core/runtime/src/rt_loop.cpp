@@ -125,6 +125,14 @@ void RtLoop::tick(const drivers::ImuArrival& a, TimeNs wake_ns) {
   t.filter_steps = static_cast<std::uint32_t>(estimator_.last_tick_filter_steps());
   t.flags = last_.flags;
   rings_.telemetry.push(t);
+  if (!said_running_ && estimator_.status() == EstimatorStatus::kRunning) {
+    said_running_ = true;
+    const MountLevelling& m = estimator_.mount_levelling();
+    push_event(rings_, wake_ns,
+               "estimator running; IMU mount from the feet: %s (plane %.2f deg off gravity, %d "
+               "feet)",
+               mount_levelling_name(m.outcome), m.angle_rad * 180.0 / M_PI, m.feet);
+  }
   if (stale != last_stale_mask_) {
     push_event(rings_, wake_ns, "legs out of leg odometry (stale joints): mask 0x%x -> 0x%x",
                last_stale_mask_, stale);

@@ -103,6 +103,13 @@ void print_summary(const RtLoop& loop, const Estimator& est, const drivers::Devi
       c.corrections_applied, c.corrections_gated, c.corrections_attached,
       c.corrections_refused_too_old, c.corrections_refused_in_future, c.corrections_refused_invalid,
       c.corrections_refused_duplicate, c.corrections_refused_pool_full);
+  const MountLevelling& m = est.mount_levelling();
+  std::fprintf(out, "estimator: IMU mount levelled from the stance feet: %s",
+               mount_levelling_name(m.outcome));
+  if (m.outcome != MountLevellingOutcome::kOff)
+    std::fprintf(out, " (feet plane %.2f deg from gravity, %d feet)", m.angle_rad * 180.0 / M_PI,
+                 m.feet);
+  std::fprintf(out, "\n");
   const drivers::DeviceStatistics& d = dev.statistics();
   std::fprintf(out,
                "devices: imu_samples %" PRIu64 " imu_lost %" PRIu64 " imu_frames_refused %" PRIu64

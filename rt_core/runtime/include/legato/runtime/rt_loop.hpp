@@ -77,6 +77,7 @@ class RtLoop {
   TimeNs last_outage_report_ns_ = INT64_MIN / 2;
   std::uint32_t last_fault_mask_ = 0;
   std::uint32_t last_stale_mask_ = 0;
+  bool said_running_ = false;  // the event of the estimator's start (its mount levelling) pushed
   std::array<drivers::ImuArrival, 64> arrivals_{};
   link::StateOutbox* state_outbox_ = nullptr;
   std::uint64_t state_decimation_ = 1;
