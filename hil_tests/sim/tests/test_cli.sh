@@ -54,7 +54,7 @@ along = sum(float(r["error_along_m"]) for r in w)
 nees = statistics.median(float(r["nees_translation"]) for r in w)
 print("vo_windows: %d windows over %.2f m, scale error %.2f %%, median NEES %.2f"
       % (len(w), path, 100 * along / path, nees))
-# Seed 3: 11 windows over 5.91 m, -0.11 %, median NEES 6.7 (the 3-D mean is 3 when exact).
+# Seed 3: 11 windows over 5.91 m, 0.10 %, median NEES 1.45 (the 3-D mean is 3 when exact).
 assert abs(along) < 0.03 * path and nees < 10.0, (along, path, nees)
 # AICP: exp1's LIDAR at 10 RPM sweeps every 3 s; the first sweep is the reference and the others
 # align to it and reach the estimator 610 ms after their end (seed 3: 8 and 8 of 9 aligned).
@@ -72,8 +72,7 @@ for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
     assert a[0]["eq11"]["translation_median_m"] < 0.5 * run["eq11"]["translation_median_m"], (a[0], run)
     assert a[0]["ddt_cm_per_m"]["xyz"] < 0.7 * run["ddt_cm_per_m"]["xyz"], (a[0], run)
     # aicp_sweeps.csv: a row per sweep AICP took, its outcomes as counted in the JSON; where the
-    # ICP put the aligned sweeps is nearer the truth than the estimator's poses they came with
-    # (seed 3: median 8 against 30 mm alone, 10 against 21 mm with the VO).
+    # ICP put the aligned sweeps is nearer the truth than the estimator's poses they came with.
     rows = list(csv.DictReader(open(sys.argv[2] + "/fog-" + cfg + "/aicp_sweeps.csv")))
     assert 0 < len(rows) <= s["sweeps"], (len(rows), s)
     def count(*outcomes):
@@ -88,10 +87,13 @@ for cfg in ("imu-lo-aicp", "imu-lo-vo-aicp"):
             assert math.isfinite(float(r[k])) and float(r[k]) >= 0.0, r
     before = statistics.median(float(r["reading_error_m"]) for r in sent)
     after = statistics.median(float(r["icp_error_m"]) for r in sent)
-    # With the VO too the estimator's own pose is already within 1.5 cm (seed 3: 13.9 mm, the
-    # ICP's 9.8); with AICP alone 18.8 against 5.8 mm.
-    gain = 0.7 if cfg == "imu-lo-aicp" else 0.9
-    assert after < gain * before and after < 0.02, (cfg, before, after)
+    # With AICP alone the ICP's poses are nearer (seed 3: 7.4 against 23.2 mm). With the VO too,
+    # since the start-up levels the IMU mount, the estimator's own pose is as near as the ICP's
+    # (5.8 and 5.9 mm): the ICP must not take it farther.
+    if cfg == "imu-lo-aicp":
+        assert after < 0.7 * before and after < 0.02, (cfg, before, after)
+    else:
+        assert after < 1.2 * before and after < 0.01, (cfg, before, after)
 PYEOF
 
 # Same seed, same JSON figures (the wall-clock keys aside).
