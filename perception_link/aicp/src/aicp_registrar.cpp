@@ -62,7 +62,7 @@ std::unique_ptr<AicpRegistrar::Reference> AicpRegistrar::make_reference(
     std::uint32_t id, const Mat3& R_w_b, const Vec3& p_w_b, const Points& points) const {
   // Normals, the kd-tree and the occupancy are built once per reference, not per reading: a
   // reading is matched by its points alone.
-  const Vec3 viewpoint = p_w_b + R_w_b * geometry_.t_base_spindle;
+  const Vec3 viewpoint = geometry_.sensor_in_world(R_w_b, p_w_b);
   PointsWithNormals::Ptr cloud = with_normals(points, params_.normal_neighbours, viewpoint);
   if (static_cast<int>(cloud->size()) < params_.min_points) return nullptr;
   return std::make_unique<Reference>(id, R_w_b, p_w_b, cloud, params_.overlap_cell_m);
@@ -112,7 +112,7 @@ bool AicpRegistrar::promote_last_aligned() {
 }
 
 Vec3 AicpRegistrar::sensor_of(const Reference& r) const {
-  return r.p_w_b + r.R_w_b * geometry_.t_base_spindle;
+  return geometry_.sensor_in_world(r.R_w_b, r.p_w_b);
 }
 
 void AicpRegistrar::replace_reference(std::unique_ptr<Reference> next) {
@@ -282,7 +282,7 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
     for (std::size_t i = 0; i < voxels->size(); i += stride) subset->push_back((*voxels)[i]);
   }
   const Points& points = *subset;
-  const Vec3 reading_sensor = reading.p_w_b + reading.R_w_b * geometry_.t_base_spindle;
+  const Vec3 reading_sensor = geometry_.sensor_in_world(reading.R_w_b, reading.p_w_b);
   auto omega = [&] {
     return overlap(points, reading_sensor, reference_->grid, reference_->R_w_b, reference_->p_w_b,
                    geometry_, params_);
@@ -355,7 +355,7 @@ AicpResult AicpRegistrar::process(const Reading& reading) {
   // A keyframe: this cloud becomes the reference now if it was taken farther than the spacing
   // from every reference (kept or current), so that the next readings are aligned to a near one.
   if (params_.kept_references > 0 && params_.keyframe_spacing_m > 0.0 &&
-      far_from_every_reference(res.p_w_b + res.R_w_b * geometry_.t_base_spindle))
+      far_from_every_reference(geometry_.sensor_in_world(res.R_w_b, res.p_w_b)))
     res.became_keyframe = promote_last_aligned();
   return res;
 }

@@ -55,7 +55,7 @@ double overlap(const pcl::PointCloud<ReadingPoint>& reading, const Vec3& reading
                const OccupancyGrid& reference_cells, const Mat3& R_w_ref, const Vec3& p_w_ref,
                const LidarGeometry& geometry, const AicpParams& params) {
   if (reading.empty()) return 0.0;
-  const Vec3 sensor = p_w_ref + R_w_ref * geometry.t_base_spindle;
+  const Vec3 sensor = geometry.sensor_in_world(R_w_ref, p_w_ref);
   std::size_t inside = 0;
   for (const auto& q : reading.points) {
     const Vec3 p(static_cast<double>(q.x), static_cast<double>(q.y), static_cast<double>(q.z));

@@ -56,7 +56,7 @@ LineResult ScanAccumulator::add(const LineScan& line, const PoseLookup& pose_at,
   last_angle_start_ = line.spindle_angle_start;
   last_start_ns_ = line.start_ns;
   const double dt_beam = static_cast<double>(line.beam_period_ns) * 1e-9;
-  const Vec3 origin = p_w_b + R_w_b * geometry_.t_base_spindle;
+  const Vec3 origin = geometry_.sensor_in_world(R_w_b, p_w_b);
   for (int i = 0; i < geometry_.beams; ++i) {
     const auto r = static_cast<double>(line.ranges[static_cast<std::size_t>(i)]);
     if (!std::isfinite(r)) {

@@ -43,11 +43,7 @@ Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
     : model_(model),
       params_(params),
       gravity_world_(0.0, 0.0, -params.gravity),
-      R_base_imu_(model.R_base_imu),
       t_base_imu_(model.t_base_imu),
-      q_base_imu_(Quat(model.R_base_imu).normalized()),
-      base_origin_in_imu_(-(model.R_base_imu.transpose() * model.t_base_imu)),
-      imu_axes_are_base_axes_(model.R_base_imu == Mat3::Identity()),
       initializer_(params.init),
       contact_(params.contact),
       leg_odometry_(params.leg_odometry),
@@ -55,6 +51,14 @@ Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
       pool_(params.corrections.max_in_flight),
       recent_ids_(4 * params.corrections.max_in_flight) {
   filter_.P = initial_covariance(params_.init);
+  set_mounting(model.R_base_imu);
+}
+
+void Estimator::set_mounting(const Mat3& R_base_imu) {
+  R_base_imu_ = R_base_imu;
+  q_base_imu_ = Quat(R_base_imu).normalized();
+  base_origin_in_imu_ = -(R_base_imu.transpose() * t_base_imu_);
+  imu_axes_are_base_axes_ = R_base_imu == Mat3::Identity();
 }
 
 void Estimator::start_at(const FilterState& state) {
@@ -417,23 +421,19 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
 }
 
 void Estimator::level_mount(const Vec3& mean_specific_force) {
-  // The mounting starts as configured on every initialisation.
-  R_base_imu_ = model_.R_base_imu;
+  // The mounting starts as configured on every initialisation; feet_ were observed through it.
+  set_mounting(model_.R_base_imu);
   mount_levelling_ =
       level_mount_from_feet(feet_, model_.num_legs, mean_specific_force, params_.init);
-  if (mount_levelling_.outcome == MountLevellingOutcome::kApplied) {
-    // R_imu_base(new) = E R_imu_base: the base's axes as the stance feet level them.
-    const Mat3& E = mount_levelling_.correction;
-    R_base_imu_ = R_base_imu_ * E.transpose();
-    for (FootObservation& f : feet_) {  // this tick's contact points, through the new mounting
-      f.position = E * f.position;
-      f.velocity = E * f.velocity;
-      f.velocity_covariance = E * f.velocity_covariance * E.transpose();
-    }
+  if (mount_levelling_.outcome != MountLevellingOutcome::kApplied) return;
+  // R_imu_base(new) = E R_imu_base: the base's axes as the stance feet level them.
+  const Mat3& E = mount_levelling_.correction;
+  set_mounting(model_.R_base_imu * E.transpose());
+  for (FootObservation& f : feet_) {  // this tick's contact points, through the new mounting
+    f.position = E * f.position;
+    f.velocity = E * f.velocity;
+    f.velocity_covariance = E * f.velocity_covariance * E.transpose();
   }
-  q_base_imu_ = Quat(R_base_imu_).normalized();
-  base_origin_in_imu_ = -(R_base_imu_.transpose() * t_base_imu_);
-  imu_axes_are_base_axes_ = R_base_imu_ == Mat3::Identity();
 }
 
 // ---------------------------------------------------------------------------------------------

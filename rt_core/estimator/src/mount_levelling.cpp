@@ -11,10 +11,13 @@ MountLevelling level_mount_from_feet(const std::array<FootObservation, kMaxLegs>
   MountLevelling out;
   if (!params.level_mount_from_feet) return out;
   // The feet standing on the ground.
+  const auto in_contact = [](const FootObservation& f) {
+    return f.valid && f.contact.probability >= 0.5;
+  };
   Vec3 sum = Vec3::Zero();
   for (int l = 0; l < num_legs; ++l) {
     const FootObservation& f = feet[static_cast<std::size_t>(l)];
-    if (!f.valid || f.contact.probability < 0.5) continue;
+    if (!in_contact(f)) continue;
     sum += f.position;
     ++out.feet;
   }
@@ -26,7 +29,7 @@ MountLevelling level_mount_from_feet(const std::array<FootObservation, kMaxLegs>
   Mat3 scatter = Mat3::Zero();
   for (int l = 0; l < num_legs; ++l) {
     const FootObservation& f = feet[static_cast<std::size_t>(l)];
-    if (!f.valid || f.contact.probability < 0.5) continue;
+    if (!in_contact(f)) continue;
     const Vec3 d = f.position - centre;
     scatter.noalias() += d * d.transpose();
   }

@@ -21,6 +21,10 @@ struct LidarGeometry {
   /// blind sector of the scanner faces backwards, so over half a revolution it is a cone of
   /// half-angle (2 pi - fov) / 2 about the base's -x axis.
   [[nodiscard]] bool in_field_of_view(const Vec3& direction_base) const;
+  /// Where the sensor (the spindle's centre) is in the world when the base is at (R_w_b, p_w_b).
+  [[nodiscard]] Vec3 sensor_in_world(const Mat3& R_w_b, const Vec3& p_w_b) const {
+    return p_w_b + R_w_b * t_base_spindle;
+  }
 };
 
 /// One line scan: beam i measured at start_ns + i beam_period_ns, spindle angle

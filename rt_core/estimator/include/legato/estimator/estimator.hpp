@@ -129,17 +129,19 @@ class Estimator {
   void finish_initialisation_if_ready(const JointSample& joints);
   void observe_feet(const JointSample& joints, double dt);
   void level_mount(const Vec3& mean_specific_force);
+  /// R_base_imu_ and what derives from it (q_base_imu_, base_origin_in_imu_, the identity flag).
+  void set_mounting(const Mat3& R_base_imu);
   [[nodiscard]] BaseStateEstimate to_base(const FilterState& s, std::uint32_t flags) const;
 
   RobotModel model_;
   EstimatorParams params_;
   Vec3 gravity_world_;
   // Rotation and position of the IMU (= filter body) frame in the base frame.
-  Mat3 R_base_imu_;
+  Mat3 R_base_imu_ = Mat3::Identity();  // set_mounting()
   Vec3 t_base_imu_;
-  Quat q_base_imu_;
-  Vec3 base_origin_in_imu_;  // -R_base_imu^T t_base_imu
-  bool imu_axes_are_base_axes_;
+  Quat q_base_imu_ = Quat::Identity();
+  Vec3 base_origin_in_imu_ = Vec3::Zero();  // -R_base_imu^T t_base_imu
+  bool imu_axes_are_base_axes_ = true;
   MountLevelling mount_levelling_;
 
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
