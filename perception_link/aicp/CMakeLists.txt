@@ -15,6 +15,8 @@ target_compile_definitions(legato_aicp PUBLIC PCL_NO_PRECOMPILE)
 
 if(LEGATO_BUILD_TESTS)
   legato_add_test(NAME aicp_icp_test SOURCES tests/test_icp.cpp LIBS legato_aicp LABELS unit)
+  legato_add_test(NAME aicp_cloud_filters_test SOURCES tests/test_cloud_filters.cpp
+                  LIBS legato_aicp LABELS unit)
   legato_add_test(NAME aicp_odometry_track_test SOURCES tests/test_odometry_track.cpp
                   LIBS legato_aicp LABELS unit)
   legato_add_test(NAME aicp_lidar_dataset_test SOURCES tests/test_lidar_dataset.cpp

@@ -2,9 +2,11 @@
 
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/search/kdtree.h>
 
 #include <cmath>
+#include <vector>
 
 namespace legato::aicp {
 
@@ -53,6 +55,34 @@ PointsWithNormals::Ptr with_normals(const Points& cloud, int neighbours, const V
     out->push_back(p);
   }
   return out;
+}
+
+int project_onto_local_planes(PointsWithNormals& cloud, int neighbours, double max_variation) {
+  if (static_cast<int>(cloud.size()) <= neighbours) return 0;
+  // The neighbourhoods and centroids of the points as they were, not as they are moved.
+  const PointsWithNormals::Ptr before(new PointsWithNormals(cloud));
+  pcl::KdTreeFLANN<pcl::PointNormal> tree;
+  tree.setInputCloud(before);
+  std::vector<int> index(static_cast<std::size_t>(neighbours));
+  std::vector<float> dist2(static_cast<std::size_t>(neighbours));
+  int moved = 0;
+  for (std::size_t i = 0; i < before->size(); ++i) {
+    const pcl::PointNormal& p = (*before)[i];
+    if (!(static_cast<double>(p.curvature) <= max_variation)) continue;
+    const int found = tree.nearestKSearch(p, neighbours, index, dist2);
+    if (found < 3) continue;
+    Vec3 centroid = Vec3::Zero();
+    for (int k = 0; k < found; ++k)
+      centroid += (*before)[static_cast<std::size_t>(index[static_cast<std::size_t>(k)])]
+                      .getVector3fMap()
+                      .cast<double>();
+    centroid /= static_cast<double>(found);
+    const Vec3 q = p.getVector3fMap().cast<double>();
+    const Vec3 n = p.getNormalVector3fMap().cast<double>();
+    cloud[i].getVector3fMap() = (q - n * n.dot(q - centroid)).cast<float>();
+    ++moved;
+  }
+  return moved;
 }
 
 }  // namespace legato::aicp
