@@ -76,6 +76,11 @@ void read_aicp(const MapReader& m, aicp::AicpParams& p) {
   if (p.voxel_leaf_m < 0.005 || p.voxel_leaf_m > 2.0)
     m.fail_at("voxel_leaf_m", "must be in [0.005, 2] m");
   p.normal_neighbours = whole(m, "normal_neighbours", p.normal_neighbours, 5, 100);
+  p.reference_plane_max_variation = m.number_or(
+      "reference_plane_max_variation", p.reference_plane_max_variation, Bound::kNonNegative);
+  if (p.reference_plane_max_variation > 1.0 / 3.0)
+    m.fail_at("reference_plane_max_variation",
+              "must be in [0, 1/3] (a surface variation; 0: the reference's points as measured)");
   p.min_points = whole(m, "min_points", p.min_points, 10, 1000000);
   p.max_reading_points = whole(m, "max_reading_points", p.max_reading_points, 100, 10000000);
   p.max_correspondence_m =
@@ -165,6 +170,7 @@ PerceptionConfig read_perception_document(const YAML::Node& root, const std::str
                                       "max_range_m",
                                       "voxel_leaf_m",
                                       "normal_neighbours",
+                                      "reference_plane_max_variation",
                                       "min_points",
                                       "max_reading_points",
                                       "max_correspondence_m",

@@ -70,8 +70,13 @@ TEST(PerceptionConfig, AicpSectionSetsTheRegistrarsTuning) {
       "  place_with_odometry: false\n  min_normal_cos: -1\n  partial_alignment: false\n"
       "  weak_direction_sigma_m: 2.5\n  partial_max_disagreement_m: 0.03\n"
       "  overlap_facing_sensor: false\n  kept_references: 0\n  keyframe_spacing_m: 6\n"
-      "  return_overlap: 0.6\n  return_hysteresis_m: 2\n",
+      "  return_overlap: 0.6\n  return_hysteresis_m: 2\n  reference_plane_max_variation: 0\n",
       "p.yaml");
+  EXPECT_DOUBLE_EQ(d.aicp.reference_plane_max_variation, 0.01);
+  EXPECT_DOUBLE_EQ(c.aicp.reference_plane_max_variation, 0.0);
+  EXPECT_NE(load_error("aicp:\n  reference_plane_max_variation: 0.5\n")
+                .find("p.yaml:2: aicp.reference_plane_max_variation: must be in [0, 1/3]"),
+            std::string::npos);
   EXPECT_TRUE(d.aicp.overlap_facing_sensor);
   EXPECT_FALSE(c.aicp.overlap_facing_sensor);
   EXPECT_EQ(d.aicp.kept_references, 8);

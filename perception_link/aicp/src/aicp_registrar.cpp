@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "legato/aicp/cloud_filters.hpp"
 #include "legato/aicp/overlap.hpp"
@@ -38,9 +39,10 @@ struct AicpRegistrar::Reference {
   MatchTarget target;
   OccupancyGrid grid;
   int generation = 0;  // updates between it and the first reference
-  Reference(std::uint32_t i, const Mat3& R, const Vec3& p, PointsWithNormals::Ptr points,
-            double cell)
-      : id(i), R_w_b(R), p_w_b(p), target(points), grid(*points, cell) {}
+  /// The ICP matches `surfaces`; the overlap counts the cells of the points as `measured`.
+  Reference(std::uint32_t i, const Mat3& R, const Vec3& p, PointsWithNormals::Ptr surfaces,
+            const PointsWithNormals& measured, double cell)
+      : id(i), R_w_b(R), p_w_b(p), target(std::move(surfaces)), grid(measured, cell) {}
 };
 
 struct AicpRegistrar::Candidate {
@@ -63,9 +65,19 @@ std::unique_ptr<AicpRegistrar::Reference> AicpRegistrar::make_reference(
   // Normals, the kd-tree and the occupancy are built once per reference, not per reading: a
   // reading is matched by its points alone.
   const Vec3 viewpoint = geometry_.sensor_in_world(R_w_b, p_w_b);
-  PointsWithNormals::Ptr cloud = with_normals(points, params_.normal_neighbours, viewpoint);
-  if (static_cast<int>(cloud->size()) < params_.min_points) return nullptr;
-  return std::make_unique<Reference>(id, R_w_b, p_w_b, cloud, params_.overlap_cell_m);
+  const PointsWithNormals::Ptr measured =
+      with_normals(points, params_.normal_neighbours, viewpoint);
+  if (static_cast<int>(measured->size()) < params_.min_points) return nullptr;
+  // The ICP matches the reference's surfaces (AicpParams::reference_plane_max_variation): each
+  // reading point's residual (eq. 7-9) is then its own range noise, not its and a reference
+  // point's. The overlap's cells keep the points as measured: a flat floor on a cell boundary,
+  // its points pulled onto one side of it, would otherwise leave the reading's points on the
+  // other side uncounted (in the storage yard, 13 m on, Omega 0.19 where it is 0.22).
+  PointsWithNormals::Ptr surfaces(new PointsWithNormals(*measured));
+  if (params_.reference_plane_max_variation > 0.0)
+    project_onto_local_planes(*surfaces, params_.normal_neighbours,
+                              params_.reference_plane_max_variation);
+  return std::make_unique<Reference>(id, R_w_b, p_w_b, surfaces, *measured, params_.overlap_cell_m);
 }
 
 namespace {
@@ -174,9 +186,9 @@ AicpOutcome AicpRegistrar::align_once(const PointsWithNormals& points, const Wea
   for (double r : icp.kept_residuals) sum += r;
   res.residual_mean_m = sum / static_cast<double>(icp.kept_residuals.size());
   res.residual_q50_m = quantile(icp.kept_residuals, 0.5);
-  // Eq. 9's quantile at the overlap as the outlier filter uses it, clamp(Omega, 0.25, 0.70): at
-  // an overlap near 1 the plain Omega-quantile is the largest residual of all, which any real
-  // cloud (a moved chair, a person) fails.
+  // Eq. 9's quantile at the overlap as the outlier filter uses it, clamp(Omega, trim_min,
+  // trim_max): at an overlap near 1 the plain Omega-quantile is the largest residual of all,
+  // which any real cloud (a moved chair, a person) fails.
   res.residual_q_overlap_m = quantile(icp.all_residuals, res.keep_ratio);
   res.R_correction = icp.R;
   res.t_correction = icp.t;

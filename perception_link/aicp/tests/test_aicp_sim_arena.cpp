@@ -8,7 +8,8 @@
 //    covariance says) or refused, never reported wrong; below 11 % overlap the reading becomes
 //    the reference.
 //  - A storage yard with crates at every angle: aligned out to 13 m from the reference; the
-//    normal check (AicpParams::min_normal_cos) keeps the crates' far sides from pulling.
+//    normal check (AicpParams::min_normal_cos) keeps the crates' far sides from pulling. With a
+//    raised crossing on its lane: aligned in full down to 11 % overlap, 13 m from the reference.
 //  - A featureless corridor: the walls, floor and ceiling leave the axis unconstrained; the
 //    reading is aligned across it only, or refused as degenerate with partial alignment off.
 //  - Wrong initial guesses (metres, tens of degrees): refused, or right; never a wrong pose.
@@ -239,24 +240,40 @@ void add_crate_pair(sim::WorldSpec& spec, Uniform& u, double x, const CrateScatt
 /// along the other, and crates at every angle either side of a lane along x. Unlike the
 /// industrial hall's axis-aligned faces, faces of many orientations are seen from both ends of
 /// the lane, so a reading far from the reference still shares the clutter between them.
+sim::WorldSpec storage_yard_spec() {
+  sim::WorldSpec spec;
+  spec.name = "storage-yard";
+  spec.x_min = -4.0;
+  spec.x_max = 40.0;
+  spec.y_min = -8.0;
+  spec.y_max = 8.0;
+  // A warehouse along one side, its wall with pilasters every 3.7 m; lamp posts on the other.
+  spec.boxes.push_back({Vec3(-4, 8.0, 0.0), Vec3(40, 8.6, 6.0), sim::Texture::kBrick});
+  for (double x = -2.0; x < 39.0; x += 3.7)
+    spec.boxes.push_back({Vec3(x, 7.6, 0.0), Vec3(x + 0.4, 8.0, 6.0), sim::Texture::kBrick});
+  for (double x = 1.0; x < 39.0; x += 6.1)
+    spec.boxes.push_back({Vec3(x, -7.6, 0.0), Vec3(x + 0.2, -7.4, 5.0), sim::Texture::kMetal, 0.4});
+  Uniform u(2017);
+  for (double x = -3.0; x < 39.0; x += 2.6)
+    add_crate_pair(spec, u, x, {0.8, 2.2, 7.0, 0.25, 0.9, 0.4, 2.6});
+  return spec;
+}
+
 const sim::World& storage_yard() {
+  static const sim::World w(storage_yard_spec());
+  return w;
+}
+
+/// The same yard with a raised crossing on the lane, 3-13 m from the reference: up 0.3 m over 4
+/// m, 2 m level, down over 4 m (a weighbridge). The crossing hides the ground beyond it from
+/// either end, so the overlap falls faster with the distance (to 11 % about 13 m apart, as the
+/// paper's); its slopes, seen from both ends, fix the position along the lane.
+const sim::World& ramped_yard() {
   static const sim::World w([] {
-    sim::WorldSpec spec;
-    spec.name = "storage-yard";
-    spec.x_min = -4.0;
-    spec.x_max = 40.0;
-    spec.y_min = -8.0;
-    spec.y_max = 8.0;
-    // A warehouse along one side, its wall with pilasters every 3.7 m; lamp posts on the other.
-    spec.boxes.push_back({Vec3(-4, 8.0, 0.0), Vec3(40, 8.6, 6.0), sim::Texture::kBrick});
-    for (double x = -2.0; x < 39.0; x += 3.7)
-      spec.boxes.push_back({Vec3(x, 7.6, 0.0), Vec3(x + 0.4, 8.0, 6.0), sim::Texture::kBrick});
-    for (double x = 1.0; x < 39.0; x += 6.1)
-      spec.boxes.push_back(
-          {Vec3(x, -7.6, 0.0), Vec3(x + 0.2, -7.4, 5.0), sim::Texture::kMetal, 0.4});
-    Uniform u(2017);
-    for (double x = -3.0; x < 39.0; x += 2.6)
-      add_crate_pair(spec, u, x, {0.8, 2.2, 7.0, 0.25, 0.9, 0.4, 2.6});
+    sim::WorldSpec spec = storage_yard_spec();
+    spec.name = "ramped-yard";
+    spec.ramps.push_back({3.0, 4.0, 0.3});
+    spec.ramps.push_back({9.0, 4.0, -0.3});
     return spec;
   }());
   return w;
@@ -337,8 +354,9 @@ TEST(AicpSimArena, NeverReportsAWrongPoseAndResetsBelowElevenPercent) {
 
 TEST(AicpSimArena, AlignsFarFromTheReferenceInAClutteredYard) {
   // Walking along the yard's lane: aligned to 5 cm / 1 deg out to 13 m from the reference
-  // (overlap ~0.22); beyond, the sweeps share too little to fix the position along the lane and
-  // the alignment is refused, never reported wrong; below 11 % the reading becomes the reference.
+  // (overlap ~0.22); beyond, the sweeps share too little to fix the position along the lane: the
+  // alignment is partial or refused, never reported wrong; below 11 % the reading becomes the
+  // reference.
   const std::vector<Trial> yard =
       run_trials(storage_yard(), {8.0}, {0.0, 4.0, 8.0, 10.0, 12.0, 13.0, 14.0, 15.0, 16.0}, 51);
   for (const Trial& t : yard) {
@@ -349,6 +367,34 @@ TEST(AicpSimArena, AlignsFarFromTheReferenceInAClutteredYard) {
   const Verdicts v = judge(yard);
   EXPECT_LT(v.lowest_aligned, 0.25);
   EXPECT_GE(v.resets, 1);
+}
+
+TEST(AicpSimArena, AlignsDownToElevenPercentAcrossARaisedCrossing) {
+  // Across the crossing the overlap falls to 11 % about 13 m from the reference. Every sweep
+  // above it is aligned in full to 5 cm / 1 deg, down to Omega 0.11-0.12; under it the
+  // reading becomes the reference. Two sets of sweeps (the LIDAR's noise drawn anew).
+  for (const std::uint64_t seed : {51U, 151U}) {
+    const std::vector<Trial> yard = run_trials(
+        ramped_yard(), {8.0}, {4.0, 8.0, 10.0, 11.0, 12.0, 12.5, 12.75, 13.0, 13.5}, seed);
+    double lowest = 1.0;
+    int resets = 0;
+    for (const Trial& t : yard) {
+      SCOPED_TRACE(trial_name(t));
+      if (t.result.overlap < AicpParams{}.reference_update_overlap) {
+        EXPECT_EQ(t.result.outcome, AicpOutcome::kReferenceReset) << outcome_name(t.result.outcome);
+        ++resets;
+        continue;
+      }
+      ASSERT_EQ(t.result.outcome, AicpOutcome::kAligned) << outcome_name(t.result.outcome);
+      EXPECT_EQ(t.result.weak_directions, 0);
+      EXPECT_LT(position_error(t.result, t.truth), 0.05);
+      EXPECT_LT(rotation_error_deg(t.result, t.truth), 1.0);
+      lowest = std::min(lowest, t.result.overlap);
+    }
+    std::printf("lowest overlap aligned %.3f, %d resets\n", lowest, resets);
+    EXPECT_LT(lowest, 0.125);
+    EXPECT_GE(resets, 1);
+  }
 }
 
 TEST(AicpSimArena, TheNormalCheckRemovesTheFarSidePull) {

@@ -9,7 +9,16 @@ struct AicpParams {
   double max_range_m = 15.0;
   double voxel_leaf_m = 0.08;  // voxel grid
   int normal_neighbours = 12;  // points in each normal's plane fit
-  int min_points = 300;        // a cloud with fewer after filtering is refused
+  // The reference's points on flat ground and faces moved onto the plane through their
+  // normal_neighbours (project_onto_local_planes): those whose surface variation is at most this
+  // (a plane seen with the Hokuyo's 1 cm noise: 0.002-0.005; edges and corners: 0.1-0.3). 0: off.
+  // A sweep far from the reference shares with it only points that both saw from far, one per
+  // voxel, each a range sigma off its surface: against the reference's noisy points the residual
+  // of eq. 7 carries both clouds' noise and reaches alpha (1 cm) on its own. In the ramped yard of
+  // test_aicp_sim_arena.cpp, six sweeps at Omega 0.12-0.16: residual mean 10.0-10.8 mm without
+  // it (five refused), 8.3-9.7 mm with it (all aligned, to 16 mm).
+  double reference_plane_max_variation = 0.01;
+  int min_points = 300;  // a cloud with fewer after filtering is refused
   // A reading with more points after the voxel grid is matched by an even subset of them (every
   // k-th point): the ICP's cost is its nearest-neighbour searches. The reference keeps them all.
   int max_reading_points = 12000;
@@ -26,8 +35,13 @@ struct AicpParams {
   int max_iterations = 60;
   double converged_translation_m = 1e-4;  // an update smaller than both ends the iterations
   double converged_rotation_rad = 1e-5;
-  // The outlier filter: the matches kept are the closest fraction clamp(Omega, min, max).
-  double trim_min = 0.25;
+  // The outlier filter: the matches kept are the closest fraction clamp(Omega, min, max). AICP
+  // [16] floors it at 0.25; our Omega is the measured share of the reading that the reference
+  // saw (within 0.05 of the truth, test_aicp_sim_arena.cpp), so the floor is the forced update's
+  // 11 %, below which no reading is aligned. At Omega 0.11-0.16 a floor of 0.25 keeps about as
+  // many outliers as inliers: in the ramped yard, 11-13 m from the reference, ICP then ends with
+  // residual means of 40-130 mm (refused), where with keep = Omega the sweeps align.
+  double trim_min = 0.11;
   double trim_max = 0.70;
   // Success (eq. 7-9): mean and median residual of the kept matches, and the quantile of all
   // matches at the outlier filter's ratio clamp(Omega, trim_min, trim_max), below alpha.
