@@ -106,4 +106,36 @@ void BM_AicpAlignmentOverlapByCellsAlone(benchmark::State& state) {
 }
 BENCHMARK(BM_AicpAlignmentOverlapByCellsAlone)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+/// The baseline of the same run for the reference's surfaces: the reference as measured
+/// (AicpParams::reference_plane_max_variation 0).
+void BM_AicpAlignmentReferenceAsMeasured(benchmark::State& state) {
+  aicp::AicpParams params;
+  params.reference_plane_max_variation = 0.0;
+  run_alignment(state, params);
+}
+BENCHMARK(BM_AicpAlignmentReferenceAsMeasured)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+/// A sweep becoming the reference (a keyframe, a forced update): voxel grid, normals, the points
+/// moved onto their local planes, the kd-tree and the occupancy cells. Its baseline in the same
+/// run: the same without moving the points.
+void run_reference(benchmark::State& state, const aicp::AicpParams& params) {
+  const Sweeps& s = sweeps();
+  aicp::AicpResult last;
+  for (auto _ : state) {
+    aicp::AicpRegistrar registrar(s.geometry, params);
+    last = registrar.process(s.readings[0]);
+    benchmark::DoNotOptimize(last);
+  }
+  state.counters["points"] = last.points;
+  state.counters["set"] = last.outcome == aicp::AicpOutcome::kReferenceSet ? 1 : 0;
+}
+void BM_AicpReferenceSet(benchmark::State& state) { run_reference(state, aicp::AicpParams{}); }
+BENCHMARK(BM_AicpReferenceSet)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+void BM_AicpReferenceSetAsMeasured(benchmark::State& state) {
+  aicp::AicpParams params;
+  params.reference_plane_max_variation = 0.0;
+  run_reference(state, params);
+}
+BENCHMARK(BM_AicpReferenceSetAsMeasured)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 }  // namespace
