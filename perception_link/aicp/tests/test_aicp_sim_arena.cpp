@@ -645,7 +645,7 @@ OverlapMeasures overlap_measures(const sim::World& w, const Pose& reference_pose
 }
 
 TEST(AicpSimArena, OverlapIsTheShareOfTheReadingTheReferenceSaw) {
-  // In the hall and the yard, walking on and turned back, Omega is within 0.05 of the truth with
+  // In the hall and the yards, walking on and turned back, Omega is within 0.05 of the truth with
   // or without the facing test. In the next room, the wall between the rooms puts both of its
   // faces in the same cells: counted by the cells alone, the store's face (which the workshop's
   // sensor never saw) adds about 0.1 to Omega; with the facing test it is within 0.05 again.
@@ -665,6 +665,10 @@ TEST(AicpSimArena, OverlapIsTheShareOfTheReadingTheReferenceSaw) {
     cases.push_back({"hall", hall, standing(hall, 0, 0, 0), standing(hall, x, 0.3, 180), false});
   for (double x : {8.0, 13.0, 15.0, 16.0})
     cases.push_back({"yard", yard, standing(yard, 0, 0, 0), standing(yard, x, 0.3, 8), false});
+  const sim::World& ramped = ramped_yard();
+  for (double x : {10.0, 13.0})
+    cases.push_back(
+        {"ramped", ramped, standing(ramped, 0, 0, 0), standing(ramped, x, 0.3, 8), false});
   for (const auto& [x, yaw] : {std::pair{3.0, 90.0}, {3.0, 180.0}, {5.0, 180.0}})
     cases.push_back({"rooms", rooms, yawed(-6.0, 0.5, 0.6, 0.0), yawed(x, 0.2, 0.6, yaw), true});
   std::uint64_t seed = 70;
@@ -672,7 +676,7 @@ TEST(AicpSimArena, OverlapIsTheShareOfTheReadingTheReferenceSaw) {
     const OverlapMeasures m = overlap_measures(c.world, c.reference, c.reading, seed);
     seed += 2;
     const Vec3 offset = c.reading.p - c.reference.p;
-    std::printf("%-5s %4.1f m apart: Omega %.3f (cells alone %.3f), seen by the reference %.3f\n",
+    std::printf("%-6s %4.1f m apart: Omega %.3f (cells alone %.3f), seen by the reference %.3f\n",
                 c.where, offset.norm(), m.facing, m.cells, m.visible);
     SCOPED_TRACE(std::string(c.where) + " " + std::to_string(offset.norm()));
     EXPECT_NEAR(m.facing, m.visible, 0.05);

@@ -11,7 +11,8 @@ struct AicpParams {
   int normal_neighbours = 12;  // points in each normal's plane fit
   // The reference's points on flat ground and faces moved onto the plane through their
   // normal_neighbours (project_onto_local_planes): those whose surface variation is at most this
-  // (a plane seen with the Hokuyo's 1 cm noise: 0.002-0.005; edges and corners: 0.1-0.3). 0: off.
+  // (aicp_cloud_filters_test: ground with 1 cm noise at 0.3 m spacing 0.0004 median, 0.0012 at
+  // most; within 3 cm of a corner's edge 0.089 median, 0.019 at least). 0: off.
   // A sweep far from the reference shares with it only points that both saw from far, one per
   // voxel, each a range sigma off its surface: against the reference's noisy points the residual
   // of eq. 7 carries both clouds' noise and reaches alpha (1 cm) on its own. In the ramped yard of
