@@ -34,6 +34,7 @@ add_subdirectory(drivers)
 add_subdirectory(perception_link)
 add_subdirectory(config/loader)
 add_subdirectory(hil_tests/eval)
+add_subdirectory(offline)
 add_subdirectory(hil_tests/sim)
 add_subdirectory(rt_core/runtime)
 add_subdirectory(hil_tests/can)
@@ -45,6 +46,9 @@ if(LEGATO_BUILD_TESTS)
   set_tests_properties(lint_units_test PROPERTIES LABELS tools
                        ENVIRONMENT "PYTHON=/usr/bin/python3")
 endif()
+# cmake --install: the estimator, the robot config, the evaluator and the offline reader as a
+# package (find_package(legato): legato::estimator, ...; docs/offline.md).
+include(cmake/legato_install.cmake)
 if(LEGATO_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

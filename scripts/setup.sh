@@ -19,6 +19,9 @@ HOST_PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsodium-dev libclang-rt-14-dev libopencv-dev libpcl-dev
   python3 python3-matplotlib python3-numpy
+  # Recorded robot logs (offline/importers): ROS 1 bags without a ROS install, and YAML maps.
+  python3-yaml python3-rosbag python3-sensor-msgs python3-geometry-msgs python3-nav-msgs
+  python3-tf2-msgs
 )
 # Cross build for the aarch64 preset; its unit tests run under qemu-user. libyaml-cpp-dev cannot
 # be installed for two architectures at once, so the cross build takes the arm64 runtime library

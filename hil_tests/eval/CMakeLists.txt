@@ -1,6 +1,8 @@
 # hil_tests/eval: metrics of estimated trajectories against ground truth.
-add_library(legato_eval STATIC src/drift.cpp src/ddt.cpp src/trajectory_errors.cpp)
-target_include_directories(legato_eval PUBLIC include)
+add_library(legato_eval STATIC src/drift.cpp src/ddt.cpp src/trajectory_errors.cpp
+            src/run_output.cpp)
+target_include_directories(legato_eval PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:include>)
 target_link_libraries(legato_eval PUBLIC legato_estimator_headers PRIVATE legato_options)
 if(LEGATO_BUILD_TESTS)
   legato_add_test(NAME eval_drift_test SOURCES tests/test_drift.cpp LIBS legato_eval LABELS unit)

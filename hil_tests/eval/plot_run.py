@@ -3,7 +3,10 @@
 
 Usage: python3 hil_tests/eval/plot_run.py OUT_DIR
 Inputs (written by legato-sim):
-  OUT_DIR/results.json            {"scenario": ..., "runs": [{"imu": "mems"|"fog",
+  OUT_DIR/results.json            {"scenario": ..., "paper_reference": true (default; false:
+                                   no Table II lines: a recorded log's run, legato-estimate),
+                                   "runs": [{"imu": "mems"|"fog"|another name (legato-estimate:
+                                   the dataset's IMU),
                                    "config": "imu-lo"|"imu-lo-vo"|"imu-lo-aicp"|
                                              "imu-lo-vo-aicp" (default imu-lo),
                                    "dir": run folder (default: the imu),
@@ -14,6 +17,7 @@ Inputs (written by legato-sim):
   OUT_DIR/<dir>/eq11.csv          optional: time_s,translation_m,rotation_deg
 Outputs (in OUT_DIR, overwritten):
   top_view.png         x-y trajectories: ground truth and each IMU's estimate
+  height_over_time.png base height against time: ground truth and each estimate
   error_over_time.png  position error x, y, z, norm and yaw error (deg) against time
   ddt_histogram.png    per-window DDT XYZ per run, run medians and the paper's Table II figures
   eq11.png             only if some eq11.csv exists: eq. 11 translation/rotation error
@@ -72,8 +76,8 @@ def load_table(path, ncols, header=None):
 
 
 def load_run(out_dir, run):
-    if not isinstance(run, dict) or run.get("imu") not in COLOURS:
-        raise InputError('results.json: each run needs "imu": "mems" or "fog"')
+    if not isinstance(run, dict) or not isinstance(run.get("imu"), str) or not run["imu"]:
+        raise InputError('results.json: each run needs "imu": a name ("mems", "fog", ...)')
     imu, config = run["imu"], run.get("config", "imu-lo")
     if config not in CONFIGS:
         raise InputError(f"results.json: unknown config '{config}'")
@@ -91,7 +95,7 @@ def load_run(out_dir, run):
     if os.path.exists(eq11_path):  # Experiment 2 scenarios only
         eq11 = load_table(eq11_path, 3, "time_s,translation_m,rotation_deg")
     return {"imu": imu, "config": config, "median": median, "est": est, "gt": gt,
-            "ddt": ddt[:, 1], "eq11": eq11, "label": f"{LABELS[imu]} {CONFIGS[config][0]}",
+            "ddt": ddt[:, 1], "eq11": eq11, "label": f"{LABELS.get(imu, imu)} {CONFIGS[config][0]}",
             "ls": CONFIGS[config][1]}
 
 
@@ -111,7 +115,7 @@ def load_results(out_dir):
     runs = [load_run(out_dir, r) for r in res["runs"]]
     if len({(r["imu"], r["config"]) for r in runs}) != len(runs):
         raise InputError(f"{path}: more than one run per IMU and configuration")
-    return str(res.get("scenario", "?")), runs
+    return str(res.get("scenario", "?")), runs, res.get("paper_reference", True) is not False
 
 
 def decimate(a):
@@ -136,17 +140,30 @@ def save(fig, out_dir, name, *axes, legend_size=None):
     print(f"{PROG}: wrote {path}")
 
 
-def plot_all(out_dir, scenario, runs):
+def colour(imu):
+    return COLOURS.get(imu, "tab:green")
+
+
+def plot_all(out_dir, scenario, runs, paper_reference=True):
     fig, ax = plt.subplots(figsize=FIGSIZE)
     gt = decimate(runs[0]["gt"])
     ax.plot(gt[:, 1], gt[:, 2], color="black", lw=1.5, label="ground truth")
     for r in runs:
         e = decimate(r["est"])
-        ax.plot(e[:, 1], e[:, 2], color=COLOURS[r["imu"]], ls=r["ls"], lw=1,
+        ax.plot(e[:, 1], e[:, 2], color=colour(r["imu"]), ls=r["ls"], lw=1,
                 label=f"estimate ({r['label']})")
     ax.set_aspect("equal", adjustable="datalim")
     ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{scenario}: top view")
     save(fig, out_dir, "top_view.png", ax)
+
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    ax.plot(gt[:, 0], gt[:, 3], color="black", lw=1.5, label="ground truth")
+    for r in runs:
+        e = decimate(r["est"])
+        ax.plot(e[:, 0], e[:, 3], color=colour(r["imu"]), ls=r["ls"], lw=1,
+                label=f"estimate ({r['label']})")
+    ax.set(xlabel="time [s]", ylabel="z [m]", title=f"{scenario}: base height")
+    save(fig, out_dir, "height_over_time.png", ax)
 
     width = max(FIGSIZE[0], 3.5 * len(runs))  # four runs (two IMUs x IMU-LO, IMU-LO-VO) side by side
     fig, axes = plt.subplots(2, len(runs), figsize=(width, FIGSIZE[1]), sharex="col", squeeze=False)
@@ -159,7 +176,7 @@ def plot_all(out_dir, scenario, runs):
             top.plot(d[:, 0], d[:, 1 + i], lw=1, label=name)
         top.plot(d[:, 0], d[:, 4], color="black", lw=1.5, label="norm")
         top.set(ylabel="position error [m]", title=f"{r['label']}:\nestimate - truth")
-        bottom.plot(d[:, 0], d[:, 5], color=COLOURS[r["imu"]], lw=1, label="yaw")
+        bottom.plot(d[:, 0], d[:, 5], color=colour(r["imu"]), lw=1, label="yaw")
         bottom.set(xlabel="time [s]", ylabel="yaw error [deg]")
     fig.suptitle(f"{scenario}: error over time")
     save(fig, out_dir, "error_over_time.png", *axes.flat, legend_size="small")
@@ -168,14 +185,14 @@ def plot_all(out_dir, scenario, runs):
     values = np.concatenate([r["ddt"] for r in runs])
     bins = np.histogram_bin_edges(values, bins=30) if values.size else 10
     for r in runs:
-        c, lab, n = COLOURS[r["imu"]], r["label"], r["ddt"].size
+        c, lab, n = colour(r["imu"]), r["label"], r["ddt"].size
         if n:
             ax.hist(r["ddt"], bins=bins, color=c, alpha=0.45 if r["ls"] == "-" else 0.25,
                     hatch=None if r["ls"] == "-" else "//", label=f"{lab} windows (n={n})")
         ax.axvline(r["median"], color=c, ls=r["ls"], lw=2,
                    label=f"{lab} median {r['median']:.3g} cm/m")
-    for imu, lab, v in PAPER_DDT:
-        ax.axvline(v, color=COLOURS[imu], ls=":", lw=2, label=f"{lab}: {v} cm/m")
+    for imu, lab, v in PAPER_DDT if paper_reference else []:
+        ax.axvline(v, color=colour(imu), ls=":", lw=2, label=f"{lab}: {v} cm/m")
     ax.set(xlabel="DDT XYZ per 10 s window [cm/m]", ylabel="windows",
            title=f"{scenario}: DDT XYZ")
     save(fig, out_dir, "ddt_histogram.png", ax, legend_size="small")
@@ -185,7 +202,7 @@ def plot_all(out_dir, scenario, runs):
         fig, (tr, rot) = plt.subplots(2, 1, figsize=FIGSIZE, sharex=True)
         for r in with_eq11:
             e = decimate(r["eq11"])
-            kw = dict(color=COLOURS[r["imu"]], ls=r["ls"], lw=1, marker=".", ms=3, label=r["label"])
+            kw = dict(color=colour(r["imu"]), ls=r["ls"], lw=1, marker=".", ms=3, label=r["label"])
             tr.plot(e[:, 0], e[:, 1], **kw)
             rot.plot(e[:, 0], e[:, 2], **kw)
         tr.set(ylabel="translation error [m]", title=f"{scenario}: eq. 11 pose error per sweep")
@@ -198,12 +215,12 @@ def main(argv):
         print(f"usage: {PROG} OUT_DIR", file=sys.stderr)
         return 2
     try:
-        scenario, runs = load_results(argv[1])
+        scenario, runs, paper_reference = load_results(argv[1])
     except (InputError, OSError) as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
     try:
-        plot_all(argv[1], scenario, runs)
+        plot_all(argv[1], scenario, runs, paper_reference)
     except OSError as e:
         print(f"{PROG}: error: cannot write plots: {e}", file=sys.stderr)
         return 1

@@ -1,7 +1,7 @@
 #include <string>
 #include <utility>
 
-#include "legato/config/load_config.hpp"
+#include "legato/config/robot_config.hpp"
 
 namespace legato::config {
 namespace {

@@ -46,6 +46,18 @@ void read_init(const MapReader& m, InitParams& p) {
 }
 
 void read_contact(const MapReader& m, ContactParams& p) {
+  if (auto v = m.find("force_source")) {
+    const std::string source = v->string();
+    if (source == "joint_torques") {
+      p.force_source = ContactForceSource::kJointTorques;
+    } else if (source == "foot_sensor") {
+      p.force_source = ContactForceSource::kFootSensor;
+    } else if (source == "contact_flag") {
+      p.force_source = ContactForceSource::kContactFlag;
+    } else {
+      v->fail("must be 'joint_torques', 'foot_sensor' or 'contact_flag' (got '" + source + "')");
+    }
+  }
   if (auto v = m.find("model")) {
     const std::string model = v->string();
     if (model == "logistic") {
@@ -165,9 +177,10 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
                          "sigma_accel_bias", "sigma_gyro_bias", "level_mount_from_feet",
                          "max_mount_correction_deg", "min_feet_spread_m"}),
             p.init);
-  read_contact(m.optional_map("contact", {"model", "beta0", "beta1", "schmitt_low_n",
-                                          "schmitt_high_n", "impact_force_rate", "impact_hold_s"}),
-               p.contact);
+  read_contact(
+      m.optional_map("contact", {"force_source", "model", "beta0", "beta1", "schmitt_low_n",
+                                 "schmitt_high_n", "impact_force_rate", "impact_hold_s"}),
+      p.contact);
   read_leg_odometry(
       m.optional_map("leg_odometry", {"sigma0", "alpha", "beta", "impact_sigma", "spread_gain",
                                       "joint_velocity_noise", "min_contact_probability",

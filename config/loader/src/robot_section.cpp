@@ -139,7 +139,7 @@ double read_leg(const Value& v, LegModel& leg, std::array<std::string, kMaxJoint
 
 }  // namespace
 
-void read_robot_section(const Value& robot_value, LegatoConfig& cfg) {
+void read_robot_section(const Value& robot_value, RobotConfig& cfg) {
   const MapReader robot = robot_value.map({"name", "total_mass", "imu", "legs"});
   cfg.robot_name = read_name(robot.get("name"));
   const double total_mass = robot.number("total_mass", Bound::kPositive);

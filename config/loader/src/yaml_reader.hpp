@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "legato/config/load_config.hpp"
+#include "legato/config/robot_config.hpp"
 #include "legato/estimator/types.hpp"
 
 namespace legato::config::detail {

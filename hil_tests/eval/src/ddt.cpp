@@ -80,18 +80,34 @@ DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
   return r;
 }
 
+TumWriter::TumWriter(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+  if (f_ == nullptr) throw std::runtime_error("write_tum: cannot open " + path);
+  std::fprintf(f_, "# timestamp tx ty tz qx qy qz qw\n");
+}
+
+TumWriter::~TumWriter() {
+  if (f_ != nullptr) std::fclose(f_);
+}
+
+void TumWriter::write(TimeNs time_ns, const Vec3& position, const Quat& orientation) {
+  const Quat q = orientation.normalized();
+  // 0.1 nm and 1e-12: two runs that should agree can be compared to 1e-9 m from their files.
+  std::fprintf(f_, "%.9f %.10f %.10f %.10f %.12f %.12f %.12f %.12f\n",
+               static_cast<double>(time_ns) * 1e-9, position.x(), position.y(), position.z(), q.x(),
+               q.y(), q.z(), q.w());
+}
+
+void TumWriter::close() {
+  const bool failed = std::ferror(f_) != 0;
+  const bool close_failed = std::fclose(f_) != 0;
+  f_ = nullptr;
+  if (failed || close_failed) throw std::runtime_error("write_tum: cannot write " + path_);
+}
+
 void write_tum(const std::vector<PosePoint>& trajectory, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("write_tum: cannot open " + path);
-  std::fprintf(f, "# timestamp tx ty tz qx qy qz qw\n");
-  for (const PosePoint& p : trajectory) {
-    const Quat q = p.orientation.normalized();
-    std::fprintf(f, "%.9f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
-                 static_cast<double>(p.time_ns) * 1e-9, p.position.x(), p.position.y(),
-                 p.position.z(), q.x(), q.y(), q.z(), q.w());
-  }
-  const bool failed = std::ferror(f) != 0;
-  if (std::fclose(f) != 0 || failed) throw std::runtime_error("write_tum: cannot write " + path);
+  TumWriter w(path);
+  for (const PosePoint& p : trajectory) w.write(p.time_ns, p.position, p.orientation);
+  w.close();
 }
 
 }  // namespace legato::eval

@@ -105,6 +105,69 @@ AbsoluteTrajectoryError absolute_trajectory_error(const std::vector<PosePoint>& 
   return r;
 }
 
+AbsoluteTrajectoryError absolute_trajectory_error_yaw(const std::vector<PosePoint>& est,
+                                                      const std::vector<PosePoint>& truth) {
+  check_same_length(est, truth, "absolute_trajectory_error_yaw");
+  AbsoluteTrajectoryError r;
+  if (est.empty()) return r;
+  Vec3 me = Vec3::Zero(), mt = Vec3::Zero();
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    me += est[i].position;
+    mt += truth[i].position;
+  }
+  const double n = static_cast<double>(est.size());
+  me /= n;
+  mt /= n;
+  // The yaw that minimises sum |t - Rz e|^2 over the centred points: atan2(sum e x t, sum e . t)
+  // in the horizontal plane.
+  double cross = 0.0, dot = 0.0;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const Vec3 e = est[i].position - me, t = truth[i].position - mt;
+    cross += e.x() * t.y() - e.y() * t.x();
+    dot += e.x() * t.x() + e.y() * t.y();
+  }
+  r.rotation = Eigen::AngleAxisd(std::atan2(cross, dot), Vec3::UnitZ()).toRotationMatrix();
+  r.translation = mt - r.rotation * me;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const double e = (r.rotation * est[i].position + r.translation - truth[i].position).norm();
+    sum += e * e;
+    r.max_m = std::max(r.max_m, e);
+  }
+  r.rmse_m = std::sqrt(sum / n);
+  return r;
+}
+
+bool express_in_truth_world(std::vector<PosePoint>& est, const std::vector<PosePoint>& truth,
+                            Quat* rotation, Vec3* translation) {
+  if (est.empty() || truth.empty()) return false;
+  const double dyaw = yaw_of(truth.front().orientation) - yaw_of(est.front().orientation);
+  const Quat dq(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
+  const Vec3 dp = truth.front().position - dq * est.front().position;
+  for (PosePoint& e : est) {
+    e.position = dq * e.position + dp;
+    e.orientation = (dq * e.orientation).normalized();
+  }
+  if (rotation) *rotation = dq;
+  if (translation) *translation = dp;
+  return true;
+}
+
+double path_length_m(const std::vector<PosePoint>& truth) {
+  double d = 0.0;
+  for (std::size_t i = 1; i < truth.size(); ++i)
+    d += (truth[i].position - truth[i - 1].position).norm();
+  return d;
+}
+
+double end_point_drift_cm_per_m(const std::vector<PosePoint>& est,
+                                const std::vector<PosePoint>& truth) {
+  check_same_length(est, truth, "end_point_drift_cm_per_m");
+  const double path = path_length_m(truth);
+  if (est.empty() || !(path > 0.0)) return 0.0;
+  return 100.0 * (est.back().position - truth.back().position).norm() / path;
+}
+
 RelativePoseError relative_pose_error(const std::vector<PosePoint>& est,
                                       const std::vector<PosePoint>& truth, double delta_s) {
   check_same_length(est, truth, "relative_pose_error");

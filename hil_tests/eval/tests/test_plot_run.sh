@@ -68,7 +68,7 @@ EOF
 "$PY" "$SCRIPT" "$TMP/run" >"$TMP/stdout" 2>"$TMP/stderr"
 rc=$?
 [ "$rc" -eq 0 ] || fail "exit $rc on a valid directory: $(cat "$TMP/stderr")"
-for f in top_view error_over_time ddt_histogram eq11; do
+for f in top_view height_over_time error_over_time ddt_histogram eq11; do
   is_png "$TMP/run/$f.png" || fail "$f.png missing or not a PNG"
   grep -q "plot_run.py: wrote $TMP/run/$f.png" "$TMP/stdout" || fail "no 'wrote' line for $f.png"
 done

@@ -1,6 +1,7 @@
 #include "dataset_files.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -21,6 +22,14 @@ void File::close() {
   const bool close_failed = std::fclose(f_) != 0;
   f_ = nullptr;
   if (bad || close_failed) throw std::runtime_error(what_ + ": write failed: " + path_);
+}
+
+void write_exact(std::FILE* f, double v, bool comma) {
+  char buf[40];
+  char* p = buf;
+  if (comma) *p++ = ',';
+  p = std::to_chars(p, buf + sizeof buf, v).ptr;
+  std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), f);
 }
 
 void write_pgm8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& px) {

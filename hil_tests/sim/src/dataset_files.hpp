@@ -30,6 +30,10 @@ class File {
   std::FILE* f_;
 };
 
+/// Writes `,` (when `comma`) and the shortest decimal text that reads back as the same double
+/// (std::to_chars): a recorded stream read back gives the estimator the simulator's exact bits.
+void write_exact(std::FILE* f, double v, bool comma = true);
+
 /// An 8-bit binary PGM (P5).
 void write_pgm8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& px);
 /// A 16-bit binary PGM (P5, big-endian) of depth in mm (0 = none); `scratch` is reused.

@@ -65,7 +65,7 @@ DatasetSummary record_dataset(const RobotModel& model,
   {
     File meta(dir + "/dataset.yaml", "w");
     std::FILE* f = meta.get();
-    std::fprintf(f, "# legato dataset (docs/dataset.md)\nformat_version: 1\n");
+    std::fprintf(f, "# legato dataset (docs/dataset.md)\nformat_version: 2\n");
     std::fprintf(f, "scenario: %s\ndescription: \"%s\"\nworld: %s\n", scenario.name.c_str(),
                  scenario.description.c_str(), scenario.world.name.c_str());
     const Vec3& m = o.errors.imu_mount_rpy;
@@ -76,6 +76,10 @@ DatasetSummary record_dataset(const RobotModel& model,
                  m.x(), m.y(), m.z());
     std::fprintf(f, "seed: %llu\nimu_profile: %s\nduration_s: %.3f\n",
                  static_cast<unsigned long long>(o.seed), o.imu.c_str(), duration);
+    // The simulated IMU's white-noise densities (its data sheet), as a config's imu_noise takes
+    // them (legato-sim run tells the filter these).
+    std::fprintf(f, "imu_noise: {gyro_noise_density: %.17g, accel_noise_density: %.17g}\n",
+                 s.imu.gyro_noise_density, s.imu.accel_noise_density);
     std::fprintf(f, "start_time_ns: %lld\nimu_rate_hz: %.1f\njoint_rate_hz: %.1f\n",
                  static_cast<long long>(s.start_time_ns), s.rate_hz, s.rate_hz);
     std::fprintf(f, "legs: [");
@@ -139,25 +143,29 @@ DatasetSummary record_dataset(const RobotModel& model,
     const SimSample& smp = sim.step();
     const double t = static_cast<double>(k) / s.rate_hz;
     const ImuSample& imu = smp.imu;
-    std::fprintf(imu_f.get(), "%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
-                 static_cast<long long>(imu.time_ns), imu.angular_rate.x(), imu.angular_rate.y(),
-                 imu.angular_rate.z(), imu.specific_force.x(), imu.specific_force.y(),
-                 imu.specific_force.z());
+    // Every value as the shortest text that reads back to the same double (files::write_exact).
+    std::fprintf(imu_f.get(), "%lld", static_cast<long long>(imu.time_ns));
+    for (int a = 0; a < 3; ++a) files::write_exact(imu_f.get(), imu.angular_rate[a]);
+    for (int a = 0; a < 3; ++a) files::write_exact(imu_f.get(), imu.specific_force[a]);
+    std::fputc('\n', imu_f.get());
     std::fprintf(joints_f.get(), "%lld", static_cast<long long>(smp.joints.time_ns));
     for (int l = 0; l < model.num_legs; ++l) {
       const LegJointSample& js = smp.joints.legs[static_cast<std::size_t>(l)];
-      for (int j = 0; j < model.legs[static_cast<std::size_t>(l)].num_joints; ++j)
-        std::fprintf(joints_f.get(), ",%.9g,%.9g,%.9g", js.position[j], js.velocity[j],
-                     js.torque[j]);
+      for (int j = 0; j < model.legs[static_cast<std::size_t>(l)].num_joints; ++j) {
+        files::write_exact(joints_f.get(), js.position[j]);
+        files::write_exact(joints_f.get(), js.velocity[j]);
+        files::write_exact(joints_f.get(), js.torque[j]);
+      }
     }
-    std::fprintf(joints_f.get(), "\n");
+    std::fputc('\n', joints_f.get());
     const GroundTruth& gt = smp.truth;
-    std::fprintf(
-        gt_f.get(), "%lld,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
-        static_cast<long long>(gt.time_ns), gt.position.x(), gt.position.y(), gt.position.z(),
-        gt.orientation.w(), gt.orientation.x(), gt.orientation.y(), gt.orientation.z(),
-        gt.velocity_base.x(), gt.velocity_base.y(), gt.velocity_base.z(),
-        gt.angular_velocity_base.x(), gt.angular_velocity_base.y(), gt.angular_velocity_base.z());
+    std::fprintf(gt_f.get(), "%lld", static_cast<long long>(gt.time_ns));
+    for (int a = 0; a < 3; ++a) files::write_exact(gt_f.get(), gt.position[a]);
+    for (const double c :
+         {gt.orientation.w(), gt.orientation.x(), gt.orientation.y(), gt.orientation.z()})
+      files::write_exact(gt_f.get(), c);
+    for (int a = 0; a < 3; ++a) files::write_exact(gt_f.get(), gt.velocity_base[a]);
+    for (int a = 0; a < 3; ++a) files::write_exact(gt_f.get(), gt.angular_velocity_base[a]);
     for (int l = 0; l < model.num_legs; ++l)
       std::fprintf(gt_f.get(), ",%d", gt.stance[static_cast<std::size_t>(l)] ? 1 : 0);
     std::fprintf(gt_f.get(), "\n");

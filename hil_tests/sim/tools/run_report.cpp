@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "legato/eval/run_output.hpp"
+
 namespace legato::tools {
 namespace {
 
@@ -220,16 +222,9 @@ void write_json(const std::string& path, const ReportContext& ctx,
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = runs[i];
     const auto& c = r.counters;
-    out << (i ? "," : "") << "{\"config\":\"" << r.config << "\",\"imu\":\"" << r.imu << "\""
-        << ",\"ddt_cm_per_m\":{\"xyz\":" << r.ddt.xyz << ",\"xy\":" << r.ddt.xy
-        << ",\"x\":" << r.ddt.x << ",\"y\":" << r.ddt.y << ",\"z\":" << r.ddt.z << "}"
-        << ",\"yaw_drift_deg_per_s\":" << r.ddt.yaw_drift_deg_per_s
-        << ",\"ddt_windows\":" << r.ddt.windows << ",\"distance_m\":" << r.distance_m
-        << ",\"duration_s\":" << r.duration_s << ",\"ate_m\":" << r.ate.rmse_m
-        << ",\"ate_max_m\":" << r.ate.max_m
-        << ",\"rpe_1s\":{\"translation_m\":" << r.rpe.translation_rmse_m
-        << ",\"rotation_deg\":" << r.rpe.rotation_rmse_deg << "}"
-        << ",\"eq11\":{\"count\":" << r.eq11.count
+    out << (i ? "," : "") << "{\"config\":\"" << r.config << "\",\"imu\":\"" << r.imu << "\"";
+    eval::write_metrics_json(out, r.ddt, r.ate, r.rpe, r.distance_m, r.duration_s);
+    out << ",\"eq11\":{\"count\":" << r.eq11.count
         << ",\"translation_median_m\":" << r.eq11.translation_median_m
         << ",\"translation_max_m\":" << r.eq11.translation_max_m
         << ",\"translation_final_m\":" << r.eq11.translation_final_m
@@ -313,16 +308,7 @@ void write_vo_windows_csv(const RunResult& r, const std::string& path) {
 
 void write_run_files(const std::string& dir, const ReportContext& ctx, const RunResult& r) {
   const std::string d = dir + "/" + run_dir_name(r);
-  std::filesystem::create_directories(d);
-  eval::write_tum(r.estimate, d + "/estimate.tum");
-  eval::write_tum(r.truth, d + "/ground_truth.tum");
-  {
-    std::ofstream f(d + "/ddt_windows.csv");
-    f << "end_time_s,ddt_xyz_cm_per_m\n";
-    for (std::size_t i = 0; i < r.ddt.window_xyz.size(); ++i)
-      f << r.ddt.window_end_s[i] << "," << r.ddt.window_xyz[i] << "\n";
-    if (!f.flush()) throw std::runtime_error("cannot write " + d + "/ddt_windows.csv");
-  }
+  eval::write_run_folder(d, r.estimate, r.truth, r.ddt);
   if (!is_experiment1(ctx) && r.eq11.count > 0) {
     std::ofstream f(d + "/eq11.csv");
     f << "time_s,translation_m,rotation_deg\n";

@@ -313,16 +313,7 @@ std::vector<RunResult> run_scenarios(const config::LegatoConfig& cfg, const sim:
     // not depend on it.
     Quat dq = Quat::Identity();
     Vec3 dp = Vec3::Zero();
-    if (!r.estimate.empty()) {
-      const double dyaw =
-          eval::yaw_of(r.truth.front().orientation) - eval::yaw_of(r.estimate.front().orientation);
-      dq = Quat(Eigen::AngleAxisd(dyaw, Vec3::UnitZ()));
-      dp = r.truth.front().position - dq * r.estimate.front().position;
-      for (eval::PosePoint& e : r.estimate) {
-        e.position = dq * e.position + dp;
-        e.orientation = (dq * e.orientation).normalized();
-      }
-    }
+    eval::express_in_truth_world(r.estimate, r.truth, &dq, &dp);
     if (run.aicp) {
       // Each sweep's poses against the truth at its end, in the truth's world as above.
       r.aicp_sweeps = run.aicp->sweeps();

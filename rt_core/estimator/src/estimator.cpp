@@ -282,8 +282,11 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
     const LegJointSample& js = joints.legs[lu];
     FootObservation& f = feet_[lu];
     const int n = leg.num_joints;
-    const bool is_finite = js.position.head(n).allFinite() && js.velocity.head(n).allFinite() &&
-                           js.torque.head(n).allFinite();
+    const ContactForceSource source = params_.contact.force_source;
+    const bool is_finite =
+        js.position.head(n).allFinite() && js.velocity.head(n).allFinite() &&
+        (source != ContactForceSource::kJointTorques || js.torque.head(n).allFinite()) &&
+        (source != ContactForceSource::kFootSensor || std::isfinite(js.foot_normal_force));
     if (!js.valid || !is_finite) {
       if (!js.valid) ++counters_.legs_stale;
       if (!is_finite) ++counters_.legs_refused_non_finite;
@@ -302,9 +305,18 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
     }
     LegJointVec tau_g;
     leg_kinematics_and_gravity_torque(leg, q, g_base, kin, tau_g);
-    const Vec3 f_base = ground_reaction_force(kin.foot_jacobian, tau, tau_g, n);
-    const double force_z = f_base.z();
-    f.contact = contact_.update(l, force_z, dt);
+    switch (source) {
+      case ContactForceSource::kJointTorques:
+        f.contact =
+            contact_.update(l, ground_reaction_force(kin.foot_jacobian, tau, tau_g, n).z(), dt);
+        break;
+      case ContactForceSource::kFootSensor:
+        f.contact = contact_.update(l, js.foot_normal_force, dt);
+        break;
+      case ContactForceSource::kContactFlag:
+        f.contact = contact_.from_flag(js.foot_contact_flag);
+        break;
+    }
     if (f.contact.impact && !impact_active_[lu]) ++counters_.impacts;
     impact_active_[lu] = f.contact.impact;
 

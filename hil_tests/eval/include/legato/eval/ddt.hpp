@@ -6,6 +6,7 @@
 // the median over all windows. Per axis (X, Y, Z) the components of the difference are used, XY
 // its horizontal part. Yaw drift: |(yaw_est(k) - yaw_est(k-N)) - (yaw_true(k) - yaw_true(k-N))|
 // per second, median over the windows.
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,23 @@ DdtResult drift_per_distance_traveled(const std::vector<PosePoint>& est,
 double yaw_of(const Quat& q);
 /// Median of `values`: the middle one, or the mean of the two middle ones; 0 when empty.
 double median(std::vector<double> values);
+
+/// A TUM file written pose by pose (a long run's trajectory without holding it in memory), in
+/// write_tum's format. Throws std::runtime_error when the file cannot be opened or written.
+class TumWriter {
+ public:
+  explicit TumWriter(const std::string& path);
+  TumWriter(const TumWriter&) = delete;
+  TumWriter& operator=(const TumWriter&) = delete;
+  ~TumWriter();
+  void write(TimeNs time_ns, const Vec3& position, const Quat& orientation);
+  /// Closes the file; throws when a write or the close failed.
+  void close();
+
+ private:
+  std::string path_;
+  std::FILE* f_ = nullptr;
+};
 
 /// Writes a trajectory in the TUM format (timestamp tx ty tz qx qy qz qw; seconds), which evo and
 /// similar tools read. Throws std::runtime_error when the file cannot be written.

@@ -56,6 +56,26 @@ struct AbsoluteTrajectoryError {
 AbsoluteTrajectoryError absolute_trajectory_error(const std::vector<PosePoint>& est,
                                                   const std::vector<PosePoint>& truth);
 
+/// ATE after the alignment about the vertical only (yaw and translation: the four directions a
+/// gravity-aligned estimator cannot observe), closed form.
+AbsoluteTrajectoryError absolute_trajectory_error_yaw(const std::vector<PosePoint>& est,
+                                                      const std::vector<PosePoint>& truth);
+
+/// Expresses `est` in the truth's world as legato's reports do: the estimator's world starts at
+/// the base's first position and heading, both worlds are gravity-aligned, so the yaw and the
+/// translation that put the first estimated pose on the first true one map every estimate (an
+/// attitude error of the estimate stays one). Returns false (and leaves est) when either is empty.
+bool express_in_truth_world(std::vector<PosePoint>& est, const std::vector<PosePoint>& truth,
+                            Quat* rotation = nullptr, Vec3* translation = nullptr);
+
+/// The end point's position error over the true path length, in cm per m, of two trajectories
+/// sampled at the same times and started together (express_in_truth_world); 0 without a path.
+double end_point_drift_cm_per_m(const std::vector<PosePoint>& est,
+                                const std::vector<PosePoint>& truth);
+
+/// The true base's path length (sum of the steps between samples), m.
+double path_length_m(const std::vector<PosePoint>& truth);
+
 struct RelativePoseError {
   double translation_rmse_m = 0.0;
   double rotation_rmse_deg = 0.0;

@@ -1,7 +1,8 @@
 #pragma once
-// Probabilistic contact without contact sensors (Camurri et al., RA-L 2017, used by paper §V-A):
-// the vertical ground reaction force of each foot, estimated from joint torques, is mapped to a
-// contact probability; a fast change of that force marks an impact.
+// Probabilistic contact (Camurri et al., RA-L 2017, used by paper §V-A): the vertical ground
+// reaction force of each foot, estimated from joint torques or measured by a foot sensor
+// (contact.force_source), is mapped to a contact probability; a fast change of that force marks
+// an impact. A contact switch gives the probability directly.
 #include <array>
 
 #include "legato/estimator/params.hpp"
@@ -21,6 +22,12 @@ class ContactClassifier {
 
   /// Classifies one foot from its vertical force; dt is the time since its previous call.
   FootContact update(int leg, double force_z, double dt);
+  /// A contact switch: probability 1 when closed, 0 when open; no force, no impact.
+  [[nodiscard]] static FootContact from_flag(bool in_contact) {
+    FootContact c;
+    c.probability = in_contact ? 1.0 : 0.0;
+    return c;
+  }
   /// Forgets the history of one leg (after it was stale).
   void reset(int leg);
 

@@ -62,7 +62,15 @@ enum class ContactModel {
   kSchmittTrigger,  // p in {0, 1} with hysteresis between two force thresholds
 };
 
+/// Where a foot's contact force comes from.
+enum class ContactForceSource {
+  kJointTorques,  // f = -J^-T (tau - tau_g): no contact sensor (Camurri et al., RA-L 2017)
+  kFootSensor,    // LegJointSample::foot_normal_force: a foot force/torque sensor's normal force
+  kContactFlag,   // LegJointSample::foot_contact_flag: a contact switch, probability 0 or 1
+};
+
 struct ContactParams {
+  ContactForceSource force_source = ContactForceSource::kJointTorques;
   ContactModel model = ContactModel::kLogistic;
   double beta0 = -6.0;                 // logistic offset
   double beta1 = 0.06;                 // 1/N: p = 0.5 at f_z = -beta0/beta1 = 100 N

@@ -17,6 +17,11 @@ struct LegJointSample {
   LegJointVec position = LegJointVec::Zero();  // raw encoder angle, rad
   LegJointVec velocity = LegJointVec::Zero();  // rad/s
   LegJointVec torque = LegJointVec::Zero();    // N m
+  /// What a foot sensor measured, used as contact.force_source says (params.hpp): the normal
+  /// force on the foot in N (foot_sensor: a force/torque sensor, pressure insoles), or 1 / 0 for
+  /// a contact switch (contact_flag). Unused with the default, joint_torques.
+  double foot_normal_force = 0.0;
+  bool foot_contact_flag = false;
   /// False when any joint of the leg is stale or missing (drivers decide by age): the leg then
   /// takes no part in leg odometry for this tick.
   bool valid = true;
