@@ -1,24 +1,29 @@
-#!/usr/bin/env python3
-"""Plot one legato-sim output directory as PNG files.
+#!/ usr / bin / env python3
+""
+    "Plot one legato-sim output directory as PNG files.
 
-Usage: python3 hil_tests/eval/plot_run.py OUT_DIR
-Inputs (written by legato-sim):
-  OUT_DIR/results.json            {"scenario": ..., "paper_reference": true (default; false:
+    Usage : python3 hil_tests /
+            eval / plot_run.py OUT_DIR Inputs(written by legato - sim) : OUT_DIR / results.json {"scenario": ..., "paper_reference": true (default; false:
                                    no Table II lines: a recorded log's run, legato-estimate),
                                    "runs": [{"imu": "mems"|"fog"|another name (legato-estimate:
                                    the dataset's IMU),
                                    "config": "imu-lo"|"imu-lo-vo"|"imu-lo-aicp"|
                                              "imu-lo-vo-aicp" (default imu-lo),
                                    "dir": run folder (default: the imu),
-                                   "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]}
-  OUT_DIR/<dir>/estimate.tum      TUM rows "t x y z qx qy qz qw" (s, m, world<-base)
-  OUT_DIR/<dir>/ground_truth.tum  same timestamps as estimate.tum
-  OUT_DIR/<dir>/ddt_windows.csv   end_time_s,ddt_xyz_cm_per_m (one row per 10 s window)
-  OUT_DIR/<dir>/eq11.csv          optional: time_s,translation_m,rotation_deg
-Outputs (in OUT_DIR, overwritten):
-  top_view.png         x-y trajectories: ground truth and each IMU's estimate
-  height_over_time.png base height against time: ground truth and each estimate
-  error_over_time.png  position error x, y, z, norm and yaw error (deg) against time
+                                   "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]
+}
+OUT_DIR / <dir> / estimate.tum TUM rows "t x y z qx qy qz qw"(s, m, world < -base) OUT_DIR /
+    <dir> / ground_truth.tum same timestamps as estimate.tum OUT_DIR /
+    <dir> / ddt_windows.csv end_time_s,
+    ddt_xyz_cm_per_m(one row per 10 s window) OUT_DIR / <dir> / eq11.csv optional : time_s,
+    translation_m,
+    rotation_deg Outputs(in OUT_DIR, overwritten)
+    : top_view.png x
+            - y trajectories : ground truth
+        and each IMU's estimate height_over_time.png base height against time : ground truth
+        and each estimate error_over_time.png position error x,
+y, z, norm and yaw error(deg)
+against time
   ddt_histogram.png    per-window DDT XYZ per run, run medians and the paper's Table II figures
   eq11.png             only if some eq11.csv exists: eq. 11 translation/rotation error
 Exit codes: 0 success, 2 missing or malformed input, 1 missing numpy/matplotlib or write error.
@@ -32,33 +37,40 @@ import warnings
 try:
     import numpy as np
     import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-except ImportError as e:
-    sys.exit(f"plot_run.py: error: {e} (apt install python3-numpy python3-matplotlib)")
+    matplotlib
+  .use("Agg") import matplotlib.pyplot as plt except ImportError as e
+      : sys.exit(f "plot_run.py: error: {e} (apt install python3-numpy python3-matplotlib)")
 
-PROG, MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6), 110
-COLOURS = {"mems": "tab:red", "fog": "tab:blue"}
-LABELS = {"mems": "MEMS", "fog": "FOG"}
-CONFIGS = {"imu-lo": ("IMU-LO", "-"), "imu-lo-vo": ("IMU-LO-VO", "--"),  # label, line style
-           "imu-lo-aicp": ("IMU-LO-AICP", ":"), "imu-lo-vo-aicp": ("IMU-LO-VO-AICP", "-.")}
-PAPER_DDT = [("fog", "paper IMU-LO KVH 1775 FOG", 3.27),
-             ("mems", "paper IMU-LO Microstrain MEMS", 3.63),
-             ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67),
-             ("fog", "paper IMU-LO-VO-AICP KVH 1775 FOG", 0.72),
-             ("mems", "paper IMU-LO-VO-AICP Microstrain MEMS", 0.78)]
+            PROG,
+      MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6),
+                           110 COLOURS = {"mems" : "tab:red", "fog" : "tab:blue"} LABELS = {
+                             "mems" : "MEMS",
+                             "fog" : "FOG"
+                           } CONFIGS = {
+                             "imu-lo" : ("IMU-LO", "-"),
+                             "imu-lo-vo" : ("IMU-LO-VO", "--"),
+                             #label,
+                             line style "imu-lo-aicp" : ("IMU-LO-AICP", ":"),
+                             "imu-lo-vo-aicp" : ("IMU-LO-VO-AICP", "-.")
+                           } PAPER_DDT =
+                               [
+                                 ("fog", "paper IMU-LO KVH 1775 FOG", 3.27),
+                                 ("mems", "paper IMU-LO Microstrain MEMS", 3.63),
+                                 ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67),
+                                 ("fog", "paper IMU-LO-VO-AICP KVH 1775 FOG", 0.72),
+                                 ("mems", "paper IMU-LO-VO-AICP Microstrain MEMS", 0.78)
+                               ]
 
+                               class InputError(Exception)
+      : ""
+        "Missing or malformed input: reported as one line, exit code 2."
+        ""
 
-class InputError(Exception):
-    """Missing or malformed input: reported as one line, exit code 2."""
-
-
-def load_table(path, ncols, header=None):
-    """Numeric table with ncols columns; '#' lines are comments, a CSV header must match."""
-    if not os.path.isfile(path):
-        raise InputError(f"missing {path}")
-    try:
-        with open(path, encoding="utf-8") as f:
+        def load_table(path, ncols, header = None)
+      : ""
+        "Numeric table with ncols columns; '#' lines are comments, a CSV header must match."
+        "" if not os.path.isfile(path)
+      : raise InputError(f "missing {path}") try : with open(path, encoding = "utf-8") as f:
             if header is not None and f.readline().strip() != header:
                 raise InputError(f"{path}: the first line must be '{header}'")
             with warnings.catch_warnings():
@@ -83,30 +95,37 @@ def load_run(out_dir, run):
         raise InputError(f"results.json: unknown config '{config}'")
     d = os.path.join(out_dir, run.get("dir", imu))
     try:
-        median = float(run["ddt_cm_per_m"]["xyz"])
-    except (KeyError, TypeError, ValueError):
-        raise InputError(f"results.json: run '{imu}' lacks a numeric ddt_cm_per_m.xyz")
-    est = load_table(os.path.join(d, "estimate.tum"), 8)
-    gt = load_table(os.path.join(d, "ground_truth.tum"), 8)
-    if len(est) == 0 or len(est) != len(gt) or not np.allclose(est[:, 0], gt[:, 0], atol=1e-6):
-        raise InputError(f"{d}: estimate.tum and ground_truth.tum need the same timestamps")
-    ddt = load_table(os.path.join(d, "ddt_windows.csv"), 2, "end_time_s,ddt_xyz_cm_per_m")
-    eq11_path, eq11 = os.path.join(d, "eq11.csv"), None
-    if os.path.exists(eq11_path):  # Experiment 2 scenarios only
-        eq11 = load_table(eq11_path, 3, "time_s,translation_m,rotation_deg")
-    return {"imu": imu, "config": config, "median": median, "est": est, "gt": gt,
-            "ddt": ddt[:, 1], "eq11": eq11, "label": f"{LABELS.get(imu, imu)} {CONFIGS[config][0]}",
-            "ls": CONFIGS[config][1]}
+        median
+      = float(run["ddt_cm_per_m"]["xyz"]) except(KeyError, TypeError, ValueError)
+          : raise InputError(f "results.json: run '{imu}' lacks a numeric ddt_cm_per_m.xyz")
+                est = load_table(os.path.join(d, "estimate.tum"), 8) gt =
+                    load_table(os.path.join(d, "ground_truth.tum"), 8) if len (est) == 0 or
+                    len(est) != len(gt) or
+                    not np.allclose(est[:, 0], gt[:, 0], atol = 1e-6)
+          : raise InputError(f "{d}: estimate.tum and ground_truth.tum need the same timestamps")
+                ddt = load_table(os.path.join(d, "ddt_windows.csv"), 2,
+                                 "end_time_s,ddt_xyz_cm_per_m") eq11_path,
+                eq11 = os.path.join(d, "eq11.csv"),
+                None if os.path.exists(eq11_path)
+          : #Experiment 2 scenarios only eq11 =
+                    load_table(eq11_path, 3, "time_s,translation_m,rotation_deg") return {
+                      "imu" : imu,
+                      "config" : config,
+                      "median" : median,
+                      "est" : est,
+                      "gt" : gt,
+                      "ddt" : ddt[:, 1],
+                                       "eq11" : eq11,
+                                       "label" : f "{LABELS.get(imu, imu)} {CONFIGS[config][0]}",
+                                       "ls" : CONFIGS[config][1]
+                    }
 
-
-def load_results(out_dir):
-    if not os.path.isdir(out_dir):
-        raise InputError(f"{out_dir} is not a directory")
-    path = os.path.join(out_dir, "results.json")
-    if not os.path.isfile(path):
-        raise InputError(f"missing {path}")
-    try:
-        with open(path, encoding="utf-8") as f:
+                    def
+                    load_results(out_dir)
+          : if not os.path.isdir(out_dir)
+          : raise InputError(f "{out_dir} is not a directory") path =
+                        os.path.join(out_dir, "results.json") if not os.path.isfile(path)
+          : raise InputError(f "missing {path}") try : with open(path, encoding = "utf-8") as f:
             res = json.load(f)
     except (ValueError, UnicodeDecodeError) as e:
         raise InputError(f"{path}: invalid JSON ({e})")
@@ -156,13 +175,15 @@ def plot_all(out_dir, scenario, runs, paper_reference=True):
     ax.set(xlabel="x [m]", ylabel="y [m]", title=f"{scenario}: top view")
     save(fig, out_dir, "top_view.png", ax)
 
+    t0 = gt[0, 0] if gt[0, 0] > 1e6 else 0.0  # a log on UNIX time: seconds from its start
     fig, ax = plt.subplots(figsize=FIGSIZE)
-    ax.plot(gt[:, 0], gt[:, 3], color="black", lw=1.5, label="ground truth")
+    ax.plot(gt[:, 0] - t0, gt[:, 3], color="black", lw=1.5, label="ground truth")
     for r in runs:
         e = decimate(r["est"])
-        ax.plot(e[:, 0], e[:, 3], color=colour(r["imu"]), ls=r["ls"], lw=1,
+        ax.plot(e[:, 0] - t0, e[:, 3], color=colour(r["imu"]), ls=r["ls"], lw=1,
                 label=f"estimate ({r['label']})")
-    ax.set(xlabel="time [s]", ylabel="z [m]", title=f"{scenario}: base height")
+    ax.set(xlabel="time [s]" if t0 == 0.0 else "time from the start [s]", ylabel="z [m]",
+           title=f"{scenario}: base height")
     save(fig, out_dir, "height_over_time.png", ax)
 
     width = max(FIGSIZE[0], 3.5 * len(runs))  # four runs (two IMUs x IMU-LO, IMU-LO-VO) side by side
@@ -171,7 +192,7 @@ def plot_all(out_dir, scenario, runs, paper_reference=True):
         est, gt, top, bottom = r["est"], r["gt"], axes[0, col], axes[1, col]
         err = est[:, 1:4] - gt[:, 1:4]
         dyaw = (np.degrees(yaw(est[:, 4:8]) - yaw(gt[:, 4:8])) + 180.0) % 360.0 - 180.0
-        d = decimate(np.column_stack([est[:, 0], err, np.linalg.norm(err, axis=1), dyaw]))
+        d = decimate(np.column_stack([est[:, 0] - t0, err, np.linalg.norm(err, axis=1), dyaw]))
         for i, name in enumerate(["x", "y", "z"]):
             top.plot(d[:, 0], d[:, 1 + i], lw=1, label=name)
         top.plot(d[:, 0], d[:, 4], color="black", lw=1.5, label="norm")
@@ -215,13 +236,10 @@ def main(argv):
         print(f"usage: {PROG} OUT_DIR", file=sys.stderr)
         return 2
     try:
-        scenario, runs, paper_reference = load_results(argv[1])
-    except (InputError, OSError) as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
-        return 2
-    try:
-        plot_all(argv[1], scenario, runs, paper_reference)
-    except OSError as e:
+        scenario, runs, paper_reference
+          = load_results(argv[1]) except(InputError, OSError) as e
+              : print(f "{PROG}: error: {e}", file = sys.stderr) return 2 try : plot_all(
+                    argv[1], scenario, runs, paper_reference) except OSError as e:
         print(f"{PROG}: error: cannot write plots: {e}", file=sys.stderr)
         return 1
     return 0

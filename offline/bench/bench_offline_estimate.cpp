@@ -44,7 +44,7 @@ const std::string& exp1_minute() {
 void BM_OfflineEstimateExp1Minute(benchmark::State& state) {
   const std::string& dir = exp1_minute();
   offline::EstimateOptions o;
-  o.truth_file = dir + "/ground_truth.csv";
+  o.truth_file = dir + "/ground_truth.tum";  // what legato-estimate takes by default
   double data_s = 0.0;
   for (auto _ : state) {
     const offline::EstimateResult r = offline::run_estimate(hyq(), dir, o);

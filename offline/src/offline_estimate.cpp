@@ -86,6 +86,7 @@ EstimateResult run_estimate(const config::RobotConfig& robot, const std::string&
         }
         next_correction = c;
         ++r.corrections.read;
+        ++(c.correction.source == CorrectionSource::kAicp ? r.corrections.aicp : r.corrections.vo);
       }
       if (next_correction->arrival_ns > imu.time_ns) break;
       if (est->attach_correction(next_correction->correction) == AttachResult::kAttached) {
@@ -129,6 +130,7 @@ EstimateResult run_estimate(const config::RobotConfig& robot, const std::string&
     TimedCorrection c;
     while (corrections->next(c)) {
       ++r.corrections.read;
+      ++(c.correction.source == CorrectionSource::kAicp ? r.corrections.aicp : r.corrections.vo);
       ++r.corrections.pending;
     }
   }

@@ -56,44 +56,20 @@ SampleAssembly::SampleAssembly(const config::RobotConfig& robot, const DatasetIn
 
 bool SampleAssembly::next(ImuSample& imu, JointSample& joints) {
   if (!imu_.next(imu)) return false;
-  // The newest joint row at or before the IMU sample (rows ahead of it wait).
-  while (!joints_done_) {
-    if (!have_ahead_) {
-      have_ahead_ = joints_.next(ahead_);
-      if (!have_ahead_) {
-        joints_done_ = true;
-        break;
-      }
-    }
-    if (ahead_.time_ns > imu.time_ns) break;
-    current_ = ahead_;
-    have_current_ = true;
-    have_ahead_ = false;
-  }
-  while (contacts_ && !contacts_done_) {
-    if (!have_contact_ahead_) {
-      have_contact_ahead_ = contacts_->next(contact_ahead_);
-      if (!have_contact_ahead_) {
-        contacts_done_ = true;
-        break;
-      }
-    }
-    if (contact_ahead_.time_ns > imu.time_ns) break;
-    contact_current_ = contact_ahead_;
-    have_contact_ = true;
-    have_contact_ahead_ = false;
-  }
-  const bool fresh = have_current_ && imu.time_ns - current_.time_ns <= max_age_ns_;
-  const bool contact_fresh =
-      !contacts_ || (have_contact_ && imu.time_ns - contact_current_.time_ns <= max_age_ns_);
-  joints.time_ns = have_current_ ? current_.time_ns : imu.time_ns;
+  // The newest joint (and contact) row at or before the IMU sample; rows ahead of it wait.
+  joint_row_.advance_to(joints_, imu.time_ns);
+  if (contacts_) contact_row_.advance_to(*contacts_, imu.time_ns);
+  const bool fresh = joint_row_.fresh(imu.time_ns, max_age_ns_);
+  const bool contact_fresh = !contacts_ || contact_row_.fresh(imu.time_ns, max_age_ns_);
+  const JointRow& current = joint_row_.current;
+  joints.time_ns = joint_row_.have_current ? current.time_ns : imu.time_ns;
   for (int l = 0; l < kMaxLegs; ++l) {
     const auto lu = static_cast<std::size_t>(l);
-    joints.legs[lu] = current_.legs[lu];
+    joints.legs[lu] = current.legs[lu];
     joints.legs[lu].valid = l < num_legs_ && fresh && contact_fresh;
     if (contacts_) {
-      joints.legs[lu].foot_normal_force = contact_current_.normal_force[lu];
-      joints.legs[lu].foot_contact_flag = contact_current_.flag[lu];
+      joints.legs[lu].foot_normal_force = contact_row_.current.normal_force[lu];
+      joints.legs[lu].foot_contact_flag = contact_row_.current.flag[lu];
     }
   }
   if (!fresh) ++without_joints_;

@@ -28,6 +28,15 @@ bool row_time(const CsvReader& csv, std::string_view field, RefusalLog& log, Tim
   return true;
 }
 
+/// A parsed row's time: after the previous one. Counts and reports otherwise.
+bool time_in_order(const CsvReader& csv, TimeNs t, RefusalLog& log, TimeNs last, bool have_last) {
+  if (!have_last || t > last) return true;
+  log.add(log.time_not_increasing, csv.where() + ": time " + std::to_string(t) +
+                                       " ns is not after the previous row's (" +
+                                       std::to_string(last) + " ns); row refused");
+  return false;
+}
+
 /// Parses field `col` of the row, reporting a malformed or non-finite value.
 bool row_number(const CsvReader& csv, const std::vector<std::string_view>& fields, int col,
                 RefusalLog& log, bool& non_finite, double& out) {
@@ -49,13 +58,35 @@ bool row_width(const CsvReader& csv, const std::vector<std::string_view>& fields
   return false;
 }
 
-int required_column(const CsvReader& csv, const std::string& name) {
-  const int c = csv.column(name);
-  if (c < 0) throw DatasetError(csv.path() + ":1: no column '" + name + "'");
-  return c;
+constexpr const char* kNoVelocity = "has a position column but no velocity column (_qd)";
+constexpr const char* kNoTorque =
+    "has no torque column (_tau), and estimator.contact.force_source is joint_torques (use "
+    "foot_sensor or contact_flag with a contacts.csv)";
+
+[[noreturn]] void fail_joint_column(const CsvReader& csv, const std::string& base,
+                                    const char* what) {
+  throw DatasetError(csv.path() + ":1: joint " + base + " " + what);
+}
+
+[[noreturn]] void fail_no_joint(const CsvReader& csv, const std::string& joint,
+                                const std::string& leg, const std::vector<std::string>& bases) {
+  std::string tried;
+  for (const std::string& b : bases) {
+    if (!tried.empty()) tried += ", ";
+    tried += b;
+    tried += "_q";
+  }
+  throw DatasetError(csv.path() + ":1: no column for the config's joint " + joint + " of leg " +
+                     leg + " (looked for " + tried + ")");
 }
 
 }  // namespace
+
+int CsvStream::required_column(const std::string& name) const {
+  const int c = csv_.column(name);
+  if (c < 0) throw DatasetError(csv_.path() + ":1: no column '" + name + "'");
+  return c;
+}
 
 void RefusalLog::add(long& counter, const std::string& message) {
   ++counter;
@@ -66,37 +97,42 @@ void RefusalLog::add(long& counter, const std::string& message) {
 
 // ---------------------------------------------------------------------------------------------
 
-ImuStream::ImuStream(const std::string& path, RefusalLog& log) try : csv_(path), log_(log) {
+ImuStream::ImuStream(const std::string& path, RefusalLog& log) : CsvStream(path, log) {
   const char* names[7] = {"time_ns", "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"};
-  for (int i = 0; i < 7; ++i) col_[static_cast<std::size_t>(i)] = required_column(csv_, names[i]);
-} catch (const DatasetError&) {
-  throw;
-} catch (const std::runtime_error& e) {
-  throw DatasetError(e.what());
+  for (int i = 0; i < 7; ++i) col_[static_cast<std::size_t>(i)] = required_column(names[i]);
 }
 
 bool ImuStream::next(ImuSample& out) {
-  while (csv_.next(fields_)) {
+  bool ok = false;
+  while (csv_.next_numbers(col_[0], time_, values_, ok)) {
     ++stats_.rows;
-    if (!row_width(csv_, fields_, log_)) continue;
-    TimeNs t = 0;
-    if (!row_time(csv_, fields_[static_cast<std::size_t>(col_[0])], log_, last_ns_, have_last_, t))
-      continue;
+    TimeNs t = time_;
     double v[6];
-    bool ok = true, non_finite = false;
-    for (int i = 0; i < 6 && ok; ++i)
-      ok = row_number(csv_, fields_, col_[static_cast<std::size_t>(i + 1)], log_, non_finite, v[i]);
-    if (!ok) continue;
-    if (non_finite) {
+    if (ok) {
+      if (!time_in_order(csv_, t, log_, last_ns_, have_last_)) continue;
+      for (int i = 0; i < 6; ++i) v[i] = values_[static_cast<std::size_t>(col_[i + 1])];
+    } else {
+      // Not every field a number: the columns of the IMU alone, each checked and reported.
+      csv_.split_last(fields_);
+      if (!row_width(csv_, fields_, log_)) continue;
+      if (!row_time(csv_, fields_[static_cast<std::size_t>(col_[0])], log_, last_ns_, have_last_,
+                    t))
+        continue;
+      bool parsed = true, non_finite = false;
+      for (int i = 0; i < 6 && parsed; ++i)
+        parsed = row_number(csv_, fields_, col_[static_cast<std::size_t>(i) + 1], log_, non_finite,
+                            v[i]);
+      if (!parsed) continue;
+    }
+    if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) &&
+          std::isfinite(v[3]) && std::isfinite(v[4]) && std::isfinite(v[5]))) {
       log_.add(log_.non_finite, csv_.where() + ": a NaN or infinite IMU value; row refused");
       continue;
     }
     out.time_ns = t;
     out.angular_rate = Vec3(v[0], v[1], v[2]);
     out.specific_force = Vec3(v[3], v[4], v[5]);
-    last_ns_ = t;
-    have_last_ = true;
-    ++stats_.used;
+    take(t);
     return true;
   }
   return false;
@@ -104,11 +140,10 @@ bool ImuStream::next(ImuSample& out) {
 
 // ---------------------------------------------------------------------------------------------
 
-JointStream::JointStream(const std::string& path, const config::RobotConfig& robot,
-                         RefusalLog& log) try
-    : csv_(path), log_(log) {
+JointStream::JointStream(const std::string& path, const config::RobotConfig& robot, RefusalLog& log)
+    : CsvStream(path, log) {
   num_legs_ = robot.robot.num_legs;
-  time_col_ = required_column(csv_, "time_ns");
+  time_col_ = required_column("time_ns");
   const bool need_tau = robot.estimator.contact.force_source == ContactForceSource::kJointTorques;
   std::vector<bool> used(csv_.header().size(), false);
   used[static_cast<std::size_t>(time_col_)] = true;
@@ -132,21 +167,11 @@ JointStream::JointStream(const std::string& path, const config::RobotConfig& rob
         c.q = csv_.column(b + "_q");
         c.qd = csv_.column(b + "_qd");
         c.tau = csv_.column(b + "_tau");
-        if (c.qd < 0)
-          throw DatasetError(csv_.path() + ":1: joint " + b + " has a position column (" + b +
-                             "_q) but no velocity column (" + b + "_qd)");
-        if (need_tau && c.tau < 0)
-          throw DatasetError(csv_.path() + ":1: joint " + b + " has no torque column (" + b +
-                             "_tau), and estimator.contact.force_source is joint_torques (use "
-                             "foot_sensor or contact_flag with a contacts.csv)");
+        if (c.qd < 0) fail_joint_column(csv_, b, kNoVelocity);
+        if (need_tau && c.tau < 0) fail_joint_column(csv_, b, kNoTorque);
         break;
       }
-      if (c.q < 0) {
-        std::string tried;
-        for (const std::string& b : bases) tried += (tried.empty() ? "" : ", ") + b + "_q";
-        throw DatasetError(csv_.path() + ":1: no column for the config's joint " + joint +
-                           " of leg " + leg_name(robot, l) + " (looked for " + tried + ")");
-      }
+      if (c.q < 0) fail_no_joint(csv_, joint, leg_name(robot, l), bases);
       for (int k : {c.q, c.qd, c.tau})
         if (k >= 0) used[static_cast<std::size_t>(k)] = true;
     }
@@ -156,44 +181,55 @@ JointStream::JointStream(const std::string& path, const config::RobotConfig& rob
       log_.add(log_.unknown_columns, csv_.path() + ":1: column '" + csv_.header()[i] +
                                          "' names no joint of the config; ignored");
   }
-} catch (const DatasetError&) {
-  throw;
-} catch (const std::runtime_error& e) {
-  throw DatasetError(e.what());
 }
 
 bool JointStream::next(JointRow& out) {
-  while (csv_.next(fields_)) {
+  bool ok = false;
+  while (csv_.next_numbers(time_col_, time_, values_, ok)) {
     ++stats_.rows;
-    if (!row_width(csv_, fields_, log_)) continue;
-    TimeNs t = 0;
-    if (!row_time(csv_, fields_[static_cast<std::size_t>(time_col_)], log_, last_ns_, have_last_,
-                  t))
-      continue;
-    bool ok = true, non_finite = false;
-    for (int l = 0; l < num_legs_ && ok; ++l) {
-      const auto lu = static_cast<std::size_t>(l);
-      LegJointSample& s = out.legs[lu];
-      for (int j = 0; j < joints_per_leg_[lu] && ok; ++j) {
-        const Column& c = col_[lu][static_cast<std::size_t>(j)];
-        ok = row_number(csv_, fields_, c.q, log_, non_finite, s.position[j]) &&
-             row_number(csv_, fields_, c.qd, log_, non_finite, s.velocity[j]);
-        if (ok && c.tau >= 0) {
-          ok = row_number(csv_, fields_, c.tau, log_, non_finite, s.torque[j]);
-        } else {
-          s.torque[j] = 0.0;
+    TimeNs t = time_;
+    if (ok) {
+      if (!time_in_order(csv_, t, log_, last_ns_, have_last_)) continue;
+    } else {
+      // Not every field a number (a column of text the config does not use, or a bad value):
+      // the columns the config uses alone, each checked and reported.
+      csv_.split_last(fields_);
+      if (!row_width(csv_, fields_, log_)) continue;
+      if (!row_time(csv_, fields_[static_cast<std::size_t>(time_col_)], log_, last_ns_, have_last_,
+                    t))
+        continue;
+      bool parsed = true, non_finite = false;
+      for (int l = 0; l < num_legs_ && parsed; ++l) {
+        const auto lu = static_cast<std::size_t>(l);
+        for (int j = 0; j < joints_per_leg_[lu] && parsed; ++j) {
+          const Column& c = col_[lu][static_cast<std::size_t>(j)];
+          for (const int k : {c.q, c.qd, c.tau})
+            if (parsed && k >= 0)
+              parsed = row_number(csv_, fields_, k, log_, non_finite,
+                                  values_[static_cast<std::size_t>(k)]);
         }
       }
+      if (!parsed) continue;
     }
-    if (!ok) continue;
-    if (non_finite) {
+    bool finite = true;
+    for (int l = 0; l < num_legs_; ++l) {
+      const auto lu = static_cast<std::size_t>(l);
+      LegJointSample& s = out.legs[lu];
+      for (int j = 0; j < joints_per_leg_[lu]; ++j) {
+        const Column& c = col_[lu][static_cast<std::size_t>(j)];
+        s.position[j] = values_[static_cast<std::size_t>(c.q)];
+        s.velocity[j] = values_[static_cast<std::size_t>(c.qd)];
+        s.torque[j] = c.tau >= 0 ? values_[static_cast<std::size_t>(c.tau)] : 0.0;
+        finite = finite && std::isfinite(s.position[j]) && std::isfinite(s.velocity[j]) &&
+                 std::isfinite(s.torque[j]);
+      }
+    }
+    if (!finite) {
       log_.add(log_.non_finite, csv_.where() + ": a NaN or infinite joint value; row refused");
       continue;
     }
     out.time_ns = t;
-    last_ns_ = t;
-    have_last_ = true;
-    ++stats_.used;
+    take(t);
     return true;
   }
   return false;
@@ -202,10 +238,10 @@ bool JointStream::next(JointRow& out) {
 // ---------------------------------------------------------------------------------------------
 
 ContactStream::ContactStream(const std::string& path, const config::RobotConfig& robot,
-                             RefusalLog& log) try
-    : csv_(path), log_(log), source_(robot.estimator.contact.force_source) {
+                             RefusalLog& log)
+    : CsvStream(path, log), source_(robot.estimator.contact.force_source) {
   num_legs_ = robot.robot.num_legs;
-  time_col_ = required_column(csv_, "time_ns");
+  time_col_ = required_column("time_ns");
   const char* suffix = source_ == ContactForceSource::kContactFlag ? "_contact" : "_fz";
   for (int l = 0; l < num_legs_; ++l) {
     const std::string name = leg_name(robot, l) + suffix;
@@ -216,10 +252,6 @@ ContactStream::ContactStream(const std::string& path, const config::RobotConfig&
           " (estimator.contact.force_source: " +
           (source_ == ContactForceSource::kContactFlag ? "contact_flag" : "foot_sensor") + ")");
   }
-} catch (const DatasetError&) {
-  throw;
-} catch (const std::runtime_error& e) {
-  throw DatasetError(e.what());
 }
 
 bool ContactStream::next(ContactRow& out) {
@@ -252,9 +284,7 @@ bool ContactStream::next(ContactRow& out) {
       continue;
     }
     out.time_ns = t;
-    last_ns_ = t;
-    have_last_ = true;
-    ++stats_.used;
+    take(t);
     return true;
   }
   return false;
@@ -262,8 +292,8 @@ bool ContactStream::next(ContactRow& out) {
 
 // ---------------------------------------------------------------------------------------------
 
-CorrectionStream::CorrectionStream(const std::string& path, RefusalLog& log) try
-    : csv_(path), log_(log) {
+CorrectionStream::CorrectionStream(const std::string& path, RefusalLog& log)
+    : CsvStream(path, log) {
   std::vector<std::string> names = {"arrival_ns", "source", "t_start_ns", "t_end_ns", "tx", "ty",
                                     "tz",         "qw",     "qx",         "qy",       "qz"};
   for (int r = 0; r < 6; ++r)
@@ -273,11 +303,7 @@ CorrectionStream::CorrectionStream(const std::string& path, RefusalLog& log) try
       name.push_back(static_cast<char>('0' + c));
       names.push_back(name);
     }
-  for (const std::string& n : names) col_.push_back(required_column(csv_, n));
-} catch (const DatasetError&) {
-  throw;
-} catch (const std::runtime_error& e) {
-  throw DatasetError(e.what());
+  for (const std::string& n : names) col_.push_back(required_column(n));
 }
 
 bool CorrectionStream::next(TimedCorrection& out) {
@@ -325,9 +351,7 @@ bool CorrectionStream::next(TimedCorrection& out) {
     c.sequence = next_sequence_[static_cast<int>(c.source)]++;
     out.arrival_ns = arrival;
     out.correction = c;
-    last_ns_ = arrival;
-    have_last_ = true;
-    ++stats_.used;
+    take(arrival);
     return true;
   }
   return false;

@@ -50,11 +50,7 @@ TruthStream::TruthStream(const std::string& path, RefusalLog& log, double max_ga
     if (f_ == nullptr) throw DatasetError(path + ": cannot open: " + std::strerror(errno));
     return;
   }
-  try {
-    csv_ = std::make_unique<CsvReader>(path);
-  } catch (const std::runtime_error& e) {
-    throw DatasetError(e.what());
-  }
+  csv_ = std::make_unique<CsvReader>(path);
   for (const char* n : {"time_ns", "x", "y", "z", "qw", "qx", "qy", "qz"}) {
     const int c = csv_->column(n);
     if (c < 0)

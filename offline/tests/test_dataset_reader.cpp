@@ -127,7 +127,10 @@ TEST_F(DatasetDir, JointColumnsByNameAndUnknownOnesCounted) {
       row += std::string(",") +
              (std::string(leg) == "LF" && std::string(j) == "KFE" ? "-1.5" : "0") + ",0,0";
     }
-  write("joints.csv", header + "\n" + row + "\n");
+  // A second row whose unused column is text: read through the column-by-column path.
+  std::string row2 = row;
+  row2.replace(0, 7, "8000,ok");
+  write("joints.csv", header + "\n" + row + "\n" + row2 + "\n");
   RefusalLog log;
   JointStream js(path("joints.csv"), hyq(), log);
   EXPECT_EQ(log.unknown_columns, 1);
@@ -137,6 +140,10 @@ TEST_F(DatasetDir, JointColumnsByNameAndUnknownOnesCounted) {
   EXPECT_EQ(r.time_ns, 7000);
   EXPECT_EQ(r.legs[0].position[2], -1.5);  // LF is leg 0, KFE its joint 2
   EXPECT_EQ(r.legs[0].position[0], 0.0);
+  ASSERT_TRUE(js.next(r));
+  EXPECT_EQ(r.time_ns, 8000);
+  EXPECT_EQ(r.legs[0].position[2], -1.5);
+  EXPECT_EQ(log.total_rows(), 0);
 }
 
 TEST_F(DatasetDir, AJointOfTheConfigWithoutAColumnIsNamed) {

@@ -123,10 +123,10 @@ std::string summary_text(const ReportNames& n, const EstimateResult& r) {
   std::snprintf(b, sizeof b, " %llu impacts\n", static_cast<unsigned long long>(c.impacts));
   o << b;
   if (r.info.has_corrections)
-    o << "corrections: " << r.corrections.read << " read, " << r.corrections.attached
-      << " attached, " << r.corrections.refused << " refused, " << r.corrections.pending
-      << " pending at the end; " << c.corrections_applied << " applied, " << c.corrections_gated
-      << " gated\n";
+    o << "corrections: " << r.corrections.read << " read (VO " << r.corrections.vo << ", AICP "
+      << r.corrections.aicp << "), " << r.corrections.attached << " attached, "
+      << r.corrections.refused << " refused, " << r.corrections.pending << " pending at the end; "
+      << c.corrections_applied << " applied, " << c.corrections_gated << " gated\n";
   if (!n.truth_file.empty()) {
     o << "truth " << n.truth_file << ": " << r.truth.rows << " rows, " << r.truth.used << " used; "
       << r.estimate.size() << " poses evaluated\n";

@@ -139,7 +139,6 @@ int main(int argc, char** argv) {
   try {
     const offline::DatasetInfo info = offline::read_dataset_info(dataset);
     if (truth.empty() && !no_truth) truth = info.truth_file;
-    names.run_config = info.has_corrections ? "imu-lo-vo-aicp" : "imu-lo";
   } catch (const offline::DatasetError& e) {
     std::fprintf(stderr, "legato-estimate: %s\n", e.what());
     return 2;
@@ -191,6 +190,9 @@ int main(int argc, char** argv) {
     return 4;
   }
   if (progress_shown) std::fprintf(stderr, "\n");
+  // The configuration's name as legato-sim run gives it (imu-lo, imu-lo-vo, imu-lo-aicp, ...).
+  names.run_config = std::string("imu-lo") + (result.corrections.vo > 0 ? "-vo" : "") +
+                     (result.corrections.aicp > 0 ? "-aicp" : "");
   offline::print_summary(stdout, names, result);
   if (result.running_since_ns == 0) {
     std::fprintf(stderr,

@@ -266,6 +266,34 @@ TEST(ConfigErrors, ImpossibleEstimatorValues) {
                       "must be 'logistic' or 'schmitt'");
   EXPECT_CONFIG_ERROR(load_error(with_estimator_line("gravity: 0")), kLineBiasMode,
                       "estimator.gravity", "must be > 0");
+  EXPECT_CONFIG_ERROR(load_error(edit(kLineSchmittLow, "schmitt_low_n: 60", "force_source: feet")),
+                      kLineSchmittLow, "estimator.contact.force_source",
+                      "must be 'joint_torques', 'foot_sensor' or 'contact_flag'");
+}
+
+TEST(RobotConfig, TheRobotAndEstimatorAloneAsLoadConfigReadsThem) {
+  // Another section the robot config does not read (drivers) may be there and be anything the
+  // full loader would refuse; the robot and estimator are load_config's.
+  const LegatoConfig full = load_config_from_string(kBase, "base.yaml");
+  const RobotConfig robot = load_robot_config_from_string(kBase, "base.yaml");
+  EXPECT_EQ(robot.robot_name, full.robot_name);
+  EXPECT_EQ(robot.robot.num_legs, full.robot.num_legs);
+  EXPECT_EQ(robot.robot.legs[1].joints[2].axis, full.robot.legs[1].joints[2].axis);
+  EXPECT_EQ(robot.joint_names[1][2], full.joint_names[1][2]);
+  EXPECT_EQ(robot.estimator.contact.schmitt_low_n, full.estimator.contact.schmitt_low_n);
+  EXPECT_EQ(robot.estimator.nominal_dt_s, full.estimator.nominal_dt_s);
+  const RobotConfig with_drivers =
+      load_robot_config_from_string(kBase + "drivers: {buses: 7}\n", "d.yaml");
+  EXPECT_EQ(with_drivers.robot.num_legs, full.robot.num_legs);
+  // Its own sections are checked as strictly: file, line and key.
+  try {
+    load_robot_config_from_string(edit(kLineTotalMass, "10.0", "heavy"), "r.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.line(), kLineTotalMass);
+    EXPECT_EQ(e.key(), "robot.total_mass");
+  }
+  EXPECT_THROW(load_robot_config_from_string("robot: {}\nsensors: {}\n", "u.yaml"), ConfigError);
 }
 
 TEST(ConfigErrors, UnknownKeys) {
@@ -376,6 +404,7 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     max_mount_correction_deg: 2.0
     min_feet_spread_m: 0.2
   contact:
+    force_source: foot_sensor
     model: schmitt
     beta0: -5.0
     beta1: 0.05
@@ -421,6 +450,7 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_TRUE(p.init.level_mount_from_feet);
   EXPECT_DOUBLE_EQ(p.init.max_mount_correction, 2.0 * kDeg);
   EXPECT_EQ(p.init.min_feet_spread_m, 0.2);
+  EXPECT_EQ(p.contact.force_source, ContactForceSource::kFootSensor);
   EXPECT_EQ(p.contact.model, ContactModel::kSchmittTrigger);
   EXPECT_EQ(p.contact.beta0, -5.0);
   EXPECT_EQ(p.contact.beta1, 0.05);

@@ -1,6 +1,7 @@
 #include "legato/eval/ddt.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -91,10 +92,23 @@ TumWriter::~TumWriter() {
 
 void TumWriter::write(TimeNs time_ns, const Vec3& position, const Quat& orientation) {
   const Quat q = orientation.normalized();
-  // 0.1 nm and 1e-12: two runs that should agree can be compared to 1e-9 m from their files.
-  std::fprintf(f_, "%.9f %.10f %.10f %.10f %.12f %.12f %.12f %.12f\n",
-               static_cast<double>(time_ns) * 1e-9, position.x(), position.y(), position.z(), q.x(),
-               q.y(), q.z(), q.w());
+  // The time exactly (seconds and nine decimals, from the integer nanoseconds) and every value as
+  // the shortest text that reads back to the same double (std::to_chars): two runs that should
+  // agree can be compared bit for bit from their files, and a 1 kHz log's row per tick costs a
+  // fraction of printf's.
+  char line[256];
+  char* p = line;
+  char* const end = line + sizeof line;
+  const TimeNs sec = time_ns / 1'000'000'000, ns = time_ns % 1'000'000'000;
+  p += std::snprintf(p, 40, "%s%lld.%09lld", time_ns < 0 ? "-" : "",
+                     static_cast<long long>(sec < 0 ? -sec : sec),
+                     static_cast<long long>(ns < 0 ? -ns : ns));
+  for (const double v : {position.x(), position.y(), position.z(), q.x(), q.y(), q.z(), q.w()}) {
+    *p++ = ' ';
+    p = std::to_chars(p, end - 1, v).ptr;  // at most 24 characters each: always fits
+  }
+  *p++ = '\n';
+  std::fwrite(line, 1, static_cast<std::size_t>(p - line), f_);
 }
 
 void TumWriter::close() {

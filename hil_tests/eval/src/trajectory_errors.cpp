@@ -73,20 +73,43 @@ PoseErrorSummary pose_errors_eq11(const std::vector<PosePoint>& est,
   return s;
 }
 
+namespace {
+
+/// The centroids of the estimated and the true positions.
+void centroids(const std::vector<PosePoint>& est, const std::vector<PosePoint>& truth, Vec3& me,
+               Vec3& mt) {
+  me.setZero();
+  mt.setZero();
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    me += est[i].position;
+    mt += truth[i].position;
+  }
+  me /= static_cast<double>(est.size());
+  mt /= static_cast<double>(est.size());
+}
+
+/// RMSE and largest error of the positions after r's alignment (rotation, translation).
+void errors_after_alignment(const std::vector<PosePoint>& est, const std::vector<PosePoint>& truth,
+                            AbsoluteTrajectoryError& r) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < est.size(); ++i) {
+    const double e = (r.rotation * est[i].position + r.translation - truth[i].position).norm();
+    sum += e * e;
+    r.max_m = std::max(r.max_m, e);
+  }
+  r.rmse_m = std::sqrt(sum / static_cast<double>(est.size()));
+}
+
+}  // namespace
+
 AbsoluteTrajectoryError absolute_trajectory_error(const std::vector<PosePoint>& est,
                                                   const std::vector<PosePoint>& truth) {
   check_same_length(est, truth, "absolute_trajectory_error");
   AbsoluteTrajectoryError r;
   if (est.empty()) return r;
   // Horn / Umeyama without scale: centroids, SVD of the cross-covariance.
-  Vec3 me = Vec3::Zero(), mt = Vec3::Zero();
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    me += est[i].position;
-    mt += truth[i].position;
-  }
-  const double n = static_cast<double>(est.size());
-  me /= n;
-  mt /= n;
+  Vec3 me, mt;
+  centroids(est, truth, me, mt);
   Mat3 C = Mat3::Zero();
   for (std::size_t i = 0; i < est.size(); ++i)
     C += (truth[i].position - mt) * (est[i].position - me).transpose();
@@ -95,13 +118,7 @@ AbsoluteTrajectoryError absolute_trajectory_error(const std::vector<PosePoint>& 
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) S(2, 2) = -1.0;
   r.rotation = svd.matrixU() * S * svd.matrixV().transpose();
   r.translation = mt - r.rotation * me;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    const double e = (r.rotation * est[i].position + r.translation - truth[i].position).norm();
-    sum += e * e;
-    r.max_m = std::max(r.max_m, e);
-  }
-  r.rmse_m = std::sqrt(sum / n);
+  errors_after_alignment(est, truth, r);
   return r;
 }
 
@@ -110,14 +127,8 @@ AbsoluteTrajectoryError absolute_trajectory_error_yaw(const std::vector<PosePoin
   check_same_length(est, truth, "absolute_trajectory_error_yaw");
   AbsoluteTrajectoryError r;
   if (est.empty()) return r;
-  Vec3 me = Vec3::Zero(), mt = Vec3::Zero();
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    me += est[i].position;
-    mt += truth[i].position;
-  }
-  const double n = static_cast<double>(est.size());
-  me /= n;
-  mt /= n;
+  Vec3 me, mt;
+  centroids(est, truth, me, mt);
   // The yaw that minimises sum |t - Rz e|^2 over the centred points: atan2(sum e x t, sum e . t)
   // in the horizontal plane.
   double cross = 0.0, dot = 0.0;
@@ -128,13 +139,7 @@ AbsoluteTrajectoryError absolute_trajectory_error_yaw(const std::vector<PosePoin
   }
   r.rotation = Eigen::AngleAxisd(std::atan2(cross, dot), Vec3::UnitZ()).toRotationMatrix();
   r.translation = mt - r.rotation * me;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < est.size(); ++i) {
-    const double e = (r.rotation * est[i].position + r.translation - truth[i].position).norm();
-    sum += e * e;
-    r.max_m = std::max(r.max_m, e);
-  }
-  r.rmse_m = std::sqrt(sum / n);
+  errors_after_alignment(est, truth, r);
   return r;
 }
 

@@ -3,18 +3,24 @@
 // column names, then rows of numbers. Each row is checked as it is read; a bad row is reported
 // with "file:line" and the caller decides to skip it.
 #include <cstdint>
-#include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace legato::offline {
 
+/// A dataset that cannot be read; what() names the file (and line) and says why.
+class DatasetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class CsvReader {
  public:
   /// Opens `path` and reads its header (the first line that is not empty or a '#' comment).
-  /// Throws std::runtime_error naming the file when it cannot be opened, is not a regular file
-  /// or has no header.
+  /// Throws DatasetError naming the file when it cannot be opened, is not a regular file or has
+  /// no header (and on a read error later).
   explicit CsvReader(std::string path);
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
@@ -36,16 +42,30 @@ class CsvReader {
   /// fields.size() == header().size().
   bool next(std::vector<std::string_view>& fields);
 
+  /// The fast path of a row of numbers: reads the next data row and parses every field in one
+  /// pass, field `whole_column` as a whole number into `whole` and every other one as a double
+  /// into values[i] (values is resized to the header's width). False at the end of the file;
+  /// `ok` false when the row is not that (a field that is no number, another width): then
+  /// split_last() gives its fields for the caller's diagnosis.
+  bool next_numbers(int whole_column, std::int64_t& whole, std::vector<double>& values, bool& ok);
+  /// The fields of the row read last (for a row next_numbers() could not take).
+  void split_last(std::vector<std::string_view>& fields) const;
+
  private:
   std::string path_;
-  std::FILE* f_ = nullptr;
+  int fd_ = -1;
   std::vector<std::string> header_;
-  char* buffer_ = nullptr;  // getline(3)'s buffer
-  std::size_t capacity_ = 0;
+  // The file is read in large blocks and its lines found in place (no copy per line): a 1 kHz
+  // joint log is 40 MB a minute. A line longer than the buffer grows it.
+  std::vector<char> buffer_;
+  std::size_t begin_ = 0, end_ = 0;  // the unread bytes: buffer_[begin_, end_)
+  bool eof_ = false;
   std::string_view text_;  // the line read last, without its end of line
   long line_ = 0;
   long size_ = 0;
+  long consumed_ = 0;  // bytes of the file before buffer_[begin_]
   bool read_line();
+  bool fill();
 };
 
 /// Parses a whole field as a double (decimal or exponent notation; "nan" and "inf" read as

@@ -20,12 +20,6 @@
 
 namespace legato::offline {
 
-/// A dataset that cannot be read; what() names the file (and line) and says why.
-class DatasetError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 /// dataset.yaml: what the folder holds.
 struct DatasetInfo {
   std::string dir;
@@ -63,23 +57,43 @@ struct StreamStats {
   long used = 0;
 };
 
+/// What every stream of the dataset has: its file, where refusals go, its counts, the row being
+/// read and the time of the last row taken (rows must come in time order).
+class CsvStream {
+ public:
+  [[nodiscard]] const StreamStats& stats() const { return stats_; }
+  [[nodiscard]] double fraction_read() const { return csv_.fraction_read(); }
+
+ protected:
+  CsvStream(const std::string& path, RefusalLog& log) : csv_(path), log_(log) {}
+  /// The column `name`; throws DatasetError "file:1: no column 'name'" when there is none.
+  [[nodiscard]] int required_column(const std::string& name) const;
+  /// Takes the row at time t: counts it used and makes t the time the next row must pass.
+  void take(TimeNs t) {
+    last_ns_ = t;
+    have_last_ = true;
+    ++stats_.used;
+  }
+
+  CsvReader csv_;
+  RefusalLog& log_;
+  StreamStats stats_;
+  std::vector<std::string_view> fields_;
+  std::vector<double> values_;
+  std::int64_t time_ = 0;
+  TimeNs last_ns_ = 0;
+  bool have_last_ = false;
+};
+
 /// imu.csv: time_ns, gyro_x, gyro_y, gyro_z (rad/s), accel_x, accel_y, accel_z (m/s^2).
-class ImuStream {
+class ImuStream : public CsvStream {
  public:
   ImuStream(const std::string& path, RefusalLog& log);
   /// The next good sample; false at the end.
   bool next(ImuSample& out);
-  [[nodiscard]] const StreamStats& stats() const { return stats_; }
-  [[nodiscard]] double fraction_read() const { return csv_.fraction_read(); }
 
  private:
-  CsvReader csv_;
-  RefusalLog& log_;
-  StreamStats stats_;
   std::array<int, 7> col_{};
-  std::vector<std::string_view> fields_;
-  TimeNs last_ns_ = 0;
-  bool have_last_ = false;
 };
 
 /// One row of joints.csv, in the config's legs and joints (raw drive convention).
@@ -92,26 +106,19 @@ struct JointRow {
 /// where <name> is the config's <LEG>_<JOINT>, the joint's own name when it is unique in the
 /// config, or <LEG>_<index> (legato-sim record). _tau may be left out unless the contact comes
 /// from joint torques.
-class JointStream {
+class JointStream : public CsvStream {
  public:
   JointStream(const std::string& path, const config::RobotConfig& robot, RefusalLog& log);
   bool next(JointRow& out);
-  [[nodiscard]] const StreamStats& stats() const { return stats_; }
 
  private:
   struct Column {
     int q = -1, qd = -1, tau = -1;
   };
-  CsvReader csv_;
-  RefusalLog& log_;
-  StreamStats stats_;
   int num_legs_ = 0;
   std::array<int, kMaxLegs> joints_per_leg_{};
   std::array<std::array<Column, kMaxJointsPerLeg>, kMaxLegs> col_{};
   int time_col_ = -1;
-  std::vector<std::string_view> fields_;
-  TimeNs last_ns_ = 0;
-  bool have_last_ = false;
 };
 
 /// One row of contacts.csv: per leg the foot's normal force (N) and / or contact flag.
@@ -123,23 +130,16 @@ struct ContactRow {
 
 /// contacts.csv: time_ns, then per leg <LEG>_fz (the normal force of a force sensor or a
 /// wrench's z; <LEG>_fx, _fy, _tx, _ty, _tz may stand beside it) or <LEG>_contact (0 / 1).
-class ContactStream {
+class ContactStream : public CsvStream {
  public:
   ContactStream(const std::string& path, const config::RobotConfig& robot, RefusalLog& log);
   bool next(ContactRow& out);
-  [[nodiscard]] const StreamStats& stats() const { return stats_; }
 
  private:
-  CsvReader csv_;
-  RefusalLog& log_;
-  StreamStats stats_;
   ContactForceSource source_;
   int num_legs_ = 0;
   std::array<int, kMaxLegs> col_{};
   int time_col_ = -1;
-  std::vector<std::string_view> fields_;
-  TimeNs last_ns_ = 0;
-  bool have_last_ = false;
 };
 
 /// A delayed correction with the time it reaches the estimator.
@@ -151,21 +151,14 @@ struct TimedCorrection {
 /// corrections.csv: arrival_ns, source (vo | aicp), t_start_ns, t_end_ns, tx, ty, tz, qw, qx, qy,
 /// qz, then the 21 entries of the covariance's upper triangle row by row (c00, c01, ... c55;
 /// [translation, rotation vector]); rows in arrival order.
-class CorrectionStream {
+class CorrectionStream : public CsvStream {
  public:
   CorrectionStream(const std::string& path, RefusalLog& log);
   bool next(TimedCorrection& out);
-  [[nodiscard]] const StreamStats& stats() const { return stats_; }
 
  private:
-  CsvReader csv_;
-  RefusalLog& log_;
-  StreamStats stats_;
   std::vector<int> col_;
-  std::vector<std::string_view> fields_;
   std::uint32_t next_sequence_[2] = {1, 1};
-  TimeNs last_ns_ = 0;
-  bool have_last_ = false;
 };
 
 /// How the joint (and contact) rows are held at each IMU sample.
@@ -173,6 +166,35 @@ struct AssemblyOptions {
   /// A joint row older than this at an IMU sample makes the legs stale (0: 2.5 joint periods,
   /// from dataset.yaml's joint_rate_hz, else from the first rows).
   double max_joint_age_s = 0.0;
+};
+
+/// The newest row of a stream at or before a time (the firmware's hold of a drive's last
+/// reading), with the next row waiting until its time comes.
+template <typename Row>
+struct HeldRow {
+  Row current{}, ahead{};
+  bool have_current = false, have_ahead = false, done = false;
+
+  template <typename Stream>
+  void advance_to(Stream& stream, TimeNs t) {
+    while (!done) {
+      if (!have_ahead) {
+        have_ahead = stream.next(ahead);
+        if (!have_ahead) {
+          done = true;
+          break;
+        }
+      }
+      if (ahead.time_ns > t) break;
+      current = ahead;
+      have_current = true;
+      have_ahead = false;
+    }
+  }
+  /// Whether the held row is at most max_age_ns older than t.
+  [[nodiscard]] bool fresh(TimeNs t, TimeNs max_age_ns) const {
+    return have_current && t - current.time_ns <= max_age_ns;
+  }
 };
 
 /// The tick's inputs as the firmware assembles them: every IMU sample, with the newest joint row
@@ -200,10 +222,8 @@ class SampleAssembly {
   ImuStream imu_;
   JointStream joints_;
   std::unique_ptr<ContactStream> contacts_;
-  JointRow current_{}, ahead_{};
-  bool have_current_ = false, have_ahead_ = false, joints_done_ = false;
-  ContactRow contact_current_{}, contact_ahead_{};
-  bool have_contact_ = false, have_contact_ahead_ = false, contacts_done_ = false;
+  HeldRow<JointRow> joint_row_;
+  HeldRow<ContactRow> contact_row_;
   TimeNs max_age_ns_ = 0;
   long without_joints_ = 0;
 };

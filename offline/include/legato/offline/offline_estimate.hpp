@@ -37,6 +37,7 @@ struct EstimateOptions {
 /// What the corrections of the dataset became.
 struct CorrectionStats {
   long read = 0;
+  long vo = 0, aicp = 0;  // of those read, by source
   long attached = 0;
   long refused = 0;  // any AttachResult but kAttached (the estimator's counters say why)
   long pending = 0;  // arrived after the last IMU sample

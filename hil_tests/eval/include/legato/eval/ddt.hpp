@@ -45,7 +45,9 @@ double yaw_of(const Quat& q);
 double median(std::vector<double> values);
 
 /// A TUM file written pose by pose (a long run's trajectory without holding it in memory), in
-/// write_tum's format. Throws std::runtime_error when the file cannot be opened or written.
+/// write_tum's format: the time in seconds with nine decimals (the nanoseconds exactly), then
+/// each value as the shortest text that reads back to the same double. Throws std::runtime_error
+/// when the file cannot be opened or written.
 class TumWriter {
  public:
   explicit TumWriter(const std::string& path);
