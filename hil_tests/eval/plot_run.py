@@ -1,29 +1,24 @@
-#!/ usr / bin / env python3
-""
-    "Plot one legato-sim output directory as PNG files.
+#!/usr/bin/env python3
+"""Plot one legato-sim output directory as PNG files.
 
-    Usage : python3 hil_tests /
-            eval / plot_run.py OUT_DIR Inputs(written by legato - sim) : OUT_DIR / results.json {"scenario": ..., "paper_reference": true (default; false:
+Usage: python3 hil_tests/eval/plot_run.py OUT_DIR
+Inputs (written by legato-sim):
+  OUT_DIR/results.json            {"scenario": ..., "paper_reference": true (default; false:
                                    no Table II lines: a recorded log's run, legato-estimate),
                                    "runs": [{"imu": "mems"|"fog"|another name (legato-estimate:
                                    the dataset's IMU),
                                    "config": "imu-lo"|"imu-lo-vo"|"imu-lo-aicp"|
                                              "imu-lo-vo-aicp" (default imu-lo),
                                    "dir": run folder (default: the imu),
-                                   "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]
-}
-OUT_DIR / <dir> / estimate.tum TUM rows "t x y z qx qy qz qw"(s, m, world < -base) OUT_DIR /
-    <dir> / ground_truth.tum same timestamps as estimate.tum OUT_DIR /
-    <dir> / ddt_windows.csv end_time_s,
-    ddt_xyz_cm_per_m(one row per 10 s window) OUT_DIR / <dir> / eq11.csv optional : time_s,
-    translation_m,
-    rotation_deg Outputs(in OUT_DIR, overwritten)
-    : top_view.png x
-            - y trajectories : ground truth
-        and each IMU's estimate height_over_time.png base height against time : ground truth
-        and each estimate error_over_time.png position error x,
-y, z, norm and yaw error(deg)
-against time
+                                   "ddt_cm_per_m": {"xyz": median, ...}, ...}, ...]}
+  OUT_DIR/<dir>/estimate.tum      TUM rows "t x y z qx qy qz qw" (s, m, world<-base)
+  OUT_DIR/<dir>/ground_truth.tum  same timestamps as estimate.tum
+  OUT_DIR/<dir>/ddt_windows.csv   end_time_s,ddt_xyz_cm_per_m (one row per 10 s window)
+  OUT_DIR/<dir>/eq11.csv          optional: time_s,translation_m,rotation_deg
+Outputs (in OUT_DIR, overwritten):
+  top_view.png         x-y trajectories: ground truth and each IMU's estimate
+  height_over_time.png base height against time: ground truth and each estimate
+  error_over_time.png  position error x, y, z, norm and yaw error (deg) against time
   ddt_histogram.png    per-window DDT XYZ per run, run medians and the paper's Table II figures
   eq11.png             only if some eq11.csv exists: eq. 11 translation/rotation error
 Exit codes: 0 success, 2 missing or malformed input, 1 missing numpy/matplotlib or write error.
@@ -37,40 +32,33 @@ import warnings
 try:
     import numpy as np
     import matplotlib
-    matplotlib
-  .use("Agg") import matplotlib.pyplot as plt except ImportError as e
-      : sys.exit(f "plot_run.py: error: {e} (apt install python3-numpy python3-matplotlib)")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError as e:
+    sys.exit(f"plot_run.py: error: {e} (apt install python3-numpy python3-matplotlib)")
 
-            PROG,
-      MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6),
-                           110 COLOURS = {"mems" : "tab:red", "fog" : "tab:blue"} LABELS = {
-                             "mems" : "MEMS",
-                             "fog" : "FOG"
-                           } CONFIGS = {
-                             "imu-lo" : ("IMU-LO", "-"),
-                             "imu-lo-vo" : ("IMU-LO-VO", "--"),
-                             #label,
-                             line style "imu-lo-aicp" : ("IMU-LO-AICP", ":"),
-                             "imu-lo-vo-aicp" : ("IMU-LO-VO-AICP", "-.")
-                           } PAPER_DDT =
-                               [
-                                 ("fog", "paper IMU-LO KVH 1775 FOG", 3.27),
-                                 ("mems", "paper IMU-LO Microstrain MEMS", 3.63),
-                                 ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67),
-                                 ("fog", "paper IMU-LO-VO-AICP KVH 1775 FOG", 0.72),
-                                 ("mems", "paper IMU-LO-VO-AICP Microstrain MEMS", 0.78)
-                               ]
+PROG, MAX_POINTS, FIGSIZE, DPI = "plot_run.py", 20000, (8, 6), 110
+COLOURS = {"mems": "tab:red", "fog": "tab:blue"}
+LABELS = {"mems": "MEMS", "fog": "FOG"}
+CONFIGS = {"imu-lo": ("IMU-LO", "-"), "imu-lo-vo": ("IMU-LO-VO", "--"),  # label, line style
+           "imu-lo-aicp": ("IMU-LO-AICP", ":"), "imu-lo-vo-aicp": ("IMU-LO-VO-AICP", "-.")}
+PAPER_DDT = [("fog", "paper IMU-LO KVH 1775 FOG", 3.27),
+             ("mems", "paper IMU-LO Microstrain MEMS", 3.63),
+             ("fog", "paper IMU-LO-VO KVH 1775 FOG", 1.67),
+             ("fog", "paper IMU-LO-VO-AICP KVH 1775 FOG", 0.72),
+             ("mems", "paper IMU-LO-VO-AICP Microstrain MEMS", 0.78)]
 
-                               class InputError(Exception)
-      : ""
-        "Missing or malformed input: reported as one line, exit code 2."
-        ""
 
-        def load_table(path, ncols, header = None)
-      : ""
-        "Numeric table with ncols columns; '#' lines are comments, a CSV header must match."
-        "" if not os.path.isfile(path)
-      : raise InputError(f "missing {path}") try : with open(path, encoding = "utf-8") as f:
+class InputError(Exception):
+    """Missing or malformed input: reported as one line, exit code 2."""
+
+
+def load_table(path, ncols, header=None):
+    """Numeric table with ncols columns; '#' lines are comments, a CSV header must match."""
+    if not os.path.isfile(path):
+        raise InputError(f"missing {path}")
+    try:
+        with open(path, encoding="utf-8") as f:
             if header is not None and f.readline().strip() != header:
                 raise InputError(f"{path}: the first line must be '{header}'")
             with warnings.catch_warnings():
@@ -95,37 +83,30 @@ def load_run(out_dir, run):
         raise InputError(f"results.json: unknown config '{config}'")
     d = os.path.join(out_dir, run.get("dir", imu))
     try:
-        median
-      = float(run["ddt_cm_per_m"]["xyz"]) except(KeyError, TypeError, ValueError)
-          : raise InputError(f "results.json: run '{imu}' lacks a numeric ddt_cm_per_m.xyz")
-                est = load_table(os.path.join(d, "estimate.tum"), 8) gt =
-                    load_table(os.path.join(d, "ground_truth.tum"), 8) if len (est) == 0 or
-                    len(est) != len(gt) or
-                    not np.allclose(est[:, 0], gt[:, 0], atol = 1e-6)
-          : raise InputError(f "{d}: estimate.tum and ground_truth.tum need the same timestamps")
-                ddt = load_table(os.path.join(d, "ddt_windows.csv"), 2,
-                                 "end_time_s,ddt_xyz_cm_per_m") eq11_path,
-                eq11 = os.path.join(d, "eq11.csv"),
-                None if os.path.exists(eq11_path)
-          : #Experiment 2 scenarios only eq11 =
-                    load_table(eq11_path, 3, "time_s,translation_m,rotation_deg") return {
-                      "imu" : imu,
-                      "config" : config,
-                      "median" : median,
-                      "est" : est,
-                      "gt" : gt,
-                      "ddt" : ddt[:, 1],
-                                       "eq11" : eq11,
-                                       "label" : f "{LABELS.get(imu, imu)} {CONFIGS[config][0]}",
-                                       "ls" : CONFIGS[config][1]
-                    }
+        median = float(run["ddt_cm_per_m"]["xyz"])
+    except (KeyError, TypeError, ValueError):
+        raise InputError(f"results.json: run '{imu}' lacks a numeric ddt_cm_per_m.xyz")
+    est = load_table(os.path.join(d, "estimate.tum"), 8)
+    gt = load_table(os.path.join(d, "ground_truth.tum"), 8)
+    if len(est) == 0 or len(est) != len(gt) or not np.allclose(est[:, 0], gt[:, 0], atol=1e-6):
+        raise InputError(f"{d}: estimate.tum and ground_truth.tum need the same timestamps")
+    ddt = load_table(os.path.join(d, "ddt_windows.csv"), 2, "end_time_s,ddt_xyz_cm_per_m")
+    eq11_path, eq11 = os.path.join(d, "eq11.csv"), None
+    if os.path.exists(eq11_path):  # Experiment 2 scenarios only
+        eq11 = load_table(eq11_path, 3, "time_s,translation_m,rotation_deg")
+    return {"imu": imu, "config": config, "median": median, "est": est, "gt": gt,
+            "ddt": ddt[:, 1], "eq11": eq11, "label": f"{LABELS.get(imu, imu)} {CONFIGS[config][0]}",
+            "ls": CONFIGS[config][1]}
 
-                    def
-                    load_results(out_dir)
-          : if not os.path.isdir(out_dir)
-          : raise InputError(f "{out_dir} is not a directory") path =
-                        os.path.join(out_dir, "results.json") if not os.path.isfile(path)
-          : raise InputError(f "missing {path}") try : with open(path, encoding = "utf-8") as f:
+
+def load_results(out_dir):
+    if not os.path.isdir(out_dir):
+        raise InputError(f"{out_dir} is not a directory")
+    path = os.path.join(out_dir, "results.json")
+    if not os.path.isfile(path):
+        raise InputError(f"missing {path}")
+    try:
+        with open(path, encoding="utf-8") as f:
             res = json.load(f)
     except (ValueError, UnicodeDecodeError) as e:
         raise InputError(f"{path}: invalid JSON ({e})")
@@ -236,10 +217,13 @@ def main(argv):
         print(f"usage: {PROG} OUT_DIR", file=sys.stderr)
         return 2
     try:
-        scenario, runs, paper_reference
-          = load_results(argv[1]) except(InputError, OSError) as e
-              : print(f "{PROG}: error: {e}", file = sys.stderr) return 2 try : plot_all(
-                    argv[1], scenario, runs, paper_reference) except OSError as e:
+        scenario, runs, paper_reference = load_results(argv[1])
+    except (InputError, OSError) as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+    try:
+        plot_all(argv[1], scenario, runs, paper_reference)
+    except OSError as e:
         print(f"{PROG}: error: cannot write plots: {e}", file=sys.stderr)
         return 1
     return 0

@@ -1,27 +1,23 @@
-#!/ usr / bin / env bash
-#legato - estimate on a recorded simulator log(docs / offline.md) : the report and its files, the
-#summary, and each kind of bad input refused with a message naming where, counted, with the
-#documented exit code(1 usage, 2 config or dataset, 3 no estimate) and never a crash.
-set - u BIN = ${LEGATO_BIN : ? } SRC =
-                ${LEGATO_SOURCE_DIR :
-                      ? }."$(dirname " $0 ")/lib.sh" EST = "$BIN/legato-estimate" CFG =
-                            "$SRC/config/hyq.yaml"
+#!/usr/bin/env bash
+# legato-estimate on a recorded simulator log (docs/offline.md): the report and its files, the
+# summary, and each kind of bad input refused with a message naming where, counted, with the
+# documented exit code (1 usage, 2 config or dataset, 3 no estimate) and never a crash.
+set -u
+BIN=${LEGATO_BIN:?}
+SRC=${LEGATO_SOURCE_DIR:?}
+. "$(dirname "$0")/lib.sh"
+EST="$BIN/legato-estimate"
+CFG="$SRC/config/hyq.yaml"
 
-                            "$BIN/legato-sim" record-- scenario exp1-- duration 20 --imu fog-- no -
-                                    camera-- no - lidar-- out "$TMP/rec" >
-                                / dev / null ||
-                            {
-  echo "FAIL: legato-sim record";
-  exit 1;
-}
+"$BIN/legato-sim" record --scenario exp1 --duration 20 --imu fog --no-camera --no-lidar \
+  --out "$TMP/rec" >/dev/null || { echo "FAIL: legato-sim record"; exit 1; }
 
-# 1. The report, from a terminal - less run : no progress line, the summary on stdout.
-"$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/out" --no - plots > "$TMP/stdout" 2 >
-    "$TMP/stderr" rc =
-    $ ? ["$rc" - eq 0] || fail "exit $rc on a good recording: $(cat " $TMP /
-                              stderr ")" for f in estimate.tum report.md results.json dataset /
-                              estimate.tum dataset / ground_truth.tum dataset / ddt_windows.csv;
-do
+# 1. The report, from a terminal-less run: no progress line, the summary on stdout.
+"$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/out" --no-plots >"$TMP/stdout" 2>"$TMP/stderr"
+rc=$?
+[ "$rc" -eq 0 ] || fail "exit $rc on a good recording: $(cat "$TMP/stderr")"
+for f in estimate.tum report.md results.json dataset/estimate.tum dataset/ground_truth.tum \
+         dataset/ddt_windows.csv; do
   [ -s "$TMP/out/$f" ] || fail "$f missing or empty"
 done
 grep -q "IMU: 20000 rows, 20000 used" "$TMP/stdout" || fail "summary: IMU rows ($(head -3 "$TMP/stdout"))"
@@ -31,7 +27,7 @@ grep -q "contact (share of running ticks in stance" "$TMP/stdout" || fail "summa
 grep -q "x real time" "$TMP/stdout" || fail "summary: real-time factor"
 grep -q "DDT eq. 10, XYZ" "$TMP/out/report.md" || fail "report.md: DDT"
 grep -q "% of the IMU stream" "$TMP/stderr" && fail "progress printed although stderr is no terminal"
-#Every tick the estimator ran is a TUM row : 20 s at 1 kHz less the 2 s standing window.
+# Every tick the estimator ran is a TUM row: 20 s at 1 kHz less the 2 s standing window.
 rows=$(grep -vc '^#' "$TMP/out/estimate.tum")
 [ "$rows" -ge 17900 ] && [ "$rows" -le 18000 ] || fail "estimate.tum has $rows rows"
 "$PYTHON" - "$TMP/out/results.json" <<'PY' || fail "results.json"
@@ -46,19 +42,18 @@ assert 0 < run["ddt_cm_per_m"]["xyz"] < 20, run["ddt_cm_per_m"]
 assert run["samples"]["imu_used"] == 20000 and run["refused"]["malformed"] == 0
 assert run["realtime_factor"] > 20, run["realtime_factor"]
 PY
-#The same inputs give the same online estimate, bit for bit.
+# The same inputs give the same online estimate, bit for bit.
 "$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/out2" --no-plots --quiet >/dev/null 2>&1
 cmp -s "$TMP/out/estimate.tum" "$TMP/out2/estimate.tum" || fail "two runs differ"
-#Plots : the four PNGs of plot_run.py(when Debian's matplotlib is there).
+# Plots: the four PNGs of plot_run.py (when Debian's matplotlib is there).
 if /usr/bin/python3 -c "import matplotlib" 2>/dev/null; then
   "$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/plots" --quiet >/dev/null 2>&1
-  for p in top_view height_over_time error_over_time ddt_histogram;
-do
+  for p in top_view height_over_time error_over_time ddt_histogram; do
     [ "$(head -c 4 "$TMP/plots/$p.png" 2>/dev/null | od -An -tx1 | tr -d ' ')" = "89504e47" ] ||
       fail "$p.png not drawn"
   done
 fi
-#-- no - truth : only the online estimate.
+# --no-truth: only the online estimate.
 "$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/nt" --no-truth >/dev/null 2>&1 ||
   fail "--no-truth"
 [ -s "$TMP/nt/estimate.tum" ] && [ ! -e "$TMP/nt/report.md" ] || fail "--no-truth wrote a report"
@@ -71,9 +66,9 @@ bad() {  # bad NAME: a copy of the recording to spoil
   echo "$TMP/$1"
 }
 
-# 2. Delayed corrections : VO windows of the true motion(2 s long, every second, reaching the
-#estimator 167 ms after their end as on the robot) attached with the RT budget, and a row of an
-#unknown source refused with its line.
+# 2. Delayed corrections: VO windows of the true motion (2 s long, every second, reaching the
+# estimator 167 ms after their end as on the robot) attached with the RT budget, and a row of an
+# unknown source refused with its line.
 d=$(bad corrections)
 "$PYTHON" - "$TMP/rec/ground_truth.csv" "$d/corrections.csv" <<'PY' || fail "writing corrections.csv"
 import csv, sys
@@ -115,7 +110,7 @@ print(f"ATE IMU-LO {lo['ate_m']:.4f} m, with the true VO windows {vo['ate_m']:.4
 assert vo["config"] == "imu-lo-vo" and vo["ate_m"] < 0.8 * lo["ate_m"], (lo["ate_m"], vo["ate_m"])
 PY
 
-# 3. Rows refused with file : line and counted; the run goes on.
+# 3. Rows refused with file:line and counted; the run goes on.
 d=$(bad rows)
 sed -i '5000s/^\([0-9]*\),[^,]*,/\1,nan,/' "$d/imu.csv"             # NaN
 sed -i '6000s/,[^,]*$//' "$d/imu.csv"                                # a field short
@@ -128,7 +123,7 @@ grep -q "joints.csv:8000: column .*'1.0.0' is not a number" "$TMP/e" || fail "ma
 grep -q "refused rows: 4 (malformed 2, NaN or infinite 1, time not increasing 1)" "$TMP/o" ||
   fail "refusal counts: $(grep refused "$TMP/o")"
 
-# 4. A dataset that cannot be used : exit 2 and what is missing.
+# 4. A dataset that cannot be used: exit 2 and what is missing.
 expect 2 "not a legato dataset (no dataset.yaml" "no dataset" -- "$EST" --config "$CFG" --dataset "$TMP" --out "$TMP/o2"
 expect 2 "not a directory" "missing folder" -- "$EST" --config "$CFG" --dataset "$TMP/none" --out "$TMP/o2"
 d=$(bad nojoint)
@@ -146,7 +141,7 @@ expect 2 "bad.yaml:[0-9]*: estimator.max_dt_s" "bad config value" -- "$EST" --co
 d=$(bad truth)
 expect 2 "nothing.tum: cannot open" "missing truth" -- "$EST" --config "$CFG" --dataset "$d" --truth "$TMP/nothing.tum" --out "$TMP/o8"
 
-# 5. No estimate : an IMU that is never still(the standing window never completes) : exit 3.
+# 5. No estimate: an IMU that is never still (the standing window never completes): exit 3.
 d=$(bad shaking)
 awk -F, 'BEGIN{OFS=","} NR>1{$5 = $5 + ((NR % 2) ? 2 : -2)} {print}' "$TMP/rec/imu.csv" >"$d/imu.csv"
 expect 3 "no estimate: the estimator never started" "never still" -- "$EST" --config "$CFG" --dataset "$d" --out "$TMP/o9"

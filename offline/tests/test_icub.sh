@@ -1,49 +1,27 @@
-#!/ usr / bin / env bash
-#The real iCub walking log(../ shared / data / icub_walking) from its CSV to a report with the two
-#commands of docs / offline.md, and the report's figures printed. Skipped (77) without the data.
-set - u BIN = ${LEGATO_BIN : ? } SRC = ${LEGATO_SOURCE_DIR : ? } DATA =
-                                         ${LEGATO_SHARED_DIR : ? } / data / icub_walking PY = $ {
-PYTHON:
-  - / usr / bin / python3
-}
-if
-  [!-f "$DATA/walking_front_back.csv"];
-then echo "test_icub: skipped: $DATA/walking_front_back.csv is absent (the realdata "
-          "folder)" exit 77 fi "$PY" -
-            c "import yaml" 2 >
-        / dev / null ||
-{
-  echo "test_icub: skipped: $PY lacks python3-yaml";
-  exit 77;
-}
-."$(dirname " $0
- ")/lib.sh"
-#The two commands of docs / offline.md.
- "$PY"
- "$BIN/legato-import" csv-- map
-        "$SRC/offline/examples/icub/walking_csv_map.yaml"
-        "$DATA/walking_front_back.csv" --out "$TMP/icub" > "$TMP/import.txt" 2 > &1 ||
-{
-  cat "$TMP/import.txt";
-  echo "FAIL: legato-import";
-  exit 1;
-}
-grep - q "imu.csv: 8851 samples"
-         "$TMP/import.txt" ||
-    fail "import: $(cat " $TMP / import.txt ")" grep - q
-        "refused: none"
-        "$TMP/import.txt" ||
-    fail "import refused rows: $(cat " $TMP / import.txt
-                                              ")"
-                                              "$BIN/legato-estimate" --config
-                                              "$SRC/config/examples/icub.yaml" --dataset
-                                              "$TMP/icub" --out "$TMP/report" >
-        "$TMP/estimate.txt" 2 > &1 ||
-{
-  cat "$TMP/estimate.txt";
-  echo "FAIL: legato-estimate";
-  exit 1;
-}
+#!/usr/bin/env bash
+# The real iCub walking log (../shared/data/icub_walking) from its CSV to a report with the two
+# commands of docs/offline.md, and the report's figures printed. Skipped (77) without the data.
+set -u
+BIN=${LEGATO_BIN:?}
+SRC=${LEGATO_SOURCE_DIR:?}
+DATA=${LEGATO_SHARED_DIR:?}/data/icub_walking
+PY=${PYTHON:-/usr/bin/python3}
+if [ ! -f "$DATA/walking_front_back.csv" ]; then
+  echo "test_icub: skipped: $DATA/walking_front_back.csv is absent (the realdata folder)"
+  exit 77
+fi
+"$PY" -c "import yaml" 2>/dev/null || { echo "test_icub: skipped: $PY lacks python3-yaml"; exit 77; }
+. "$(dirname "$0")/lib.sh"
+
+# The two commands of docs/offline.md.
+"$PY" "$BIN/legato-import" csv --map "$SRC/offline/examples/icub/walking_csv_map.yaml" \
+  "$DATA/walking_front_back.csv" --out "$TMP/icub" >"$TMP/import.txt" 2>&1 ||
+  { cat "$TMP/import.txt"; echo "FAIL: legato-import"; exit 1; }
+grep -q "imu.csv: 8851 samples" "$TMP/import.txt" || fail "import: $(cat "$TMP/import.txt")"
+grep -q "refused: none" "$TMP/import.txt" || fail "import refused rows: $(cat "$TMP/import.txt")"
+"$BIN/legato-estimate" --config "$SRC/config/examples/icub.yaml" --dataset "$TMP/icub" \
+  --out "$TMP/report" >"$TMP/estimate.txt" 2>&1 ||
+  { cat "$TMP/estimate.txt"; echo "FAIL: legato-estimate"; exit 1; }
 cat "$TMP/estimate.txt"
 [ -s "$TMP/report/report.md" ] || fail "no report.md"
 grep -q "IMU: 8851 rows, 8851 used" "$TMP/estimate.txt" || fail "IMU rows"
@@ -52,8 +30,8 @@ grep -q "warning:" "$TMP/estimate.txt" && fail "warnings on the documented set-u
 "$PY" - "$TMP/report/results.json" <<'PY' || fail "results.json"
 import json, math, sys
 run = json.load(open(sys.argv[1]))["runs"][0]
-#The whole walk evaluated(5.9 m of base path) and the estimate started within the first
-#seconds : the standing window of a balancing robot is taken.
+# The whole walk evaluated (5.9 m of base path) and the estimate started within the first
+# seconds: the standing window of a balancing robot is taken.
 assert 5.5 < run["distance_m"] < 6.5, run["distance_m"]
 assert run["ddt_windows"] > 600, run["ddt_windows"]
 assert run["counters"]["lo_updates"] > 5000, run["counters"]

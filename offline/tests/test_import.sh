@@ -1,12 +1,12 @@
-#!/ usr / bin / env bash
-#legato - import(docs / offline.md) : a CSV log through a YAML column map, and a ROS 1 bag written
-#here with the rosbag API from a simulator run, imported and estimated : the trajectory is
-#legato - sim run's on the same scenario and seed, to 1e-9 m. Bad maps, topics and messages are
-#refused with where and why.Skipped(77) without Debian's python3-rosbag.
-set - u BIN = ${LEGATO_BIN : ? } SRC = ${LEGATO_SOURCE_DIR : ? } PY = $ {
-PYTHON:
-  - / usr / bin / python3
-}
+#!/usr/bin/env bash
+# legato-import (docs/offline.md): a CSV log through a YAML column map, and a ROS 1 bag written
+# here with the rosbag API from a simulator run, imported and estimated: the trajectory is
+# legato-sim run's on the same scenario and seed, to 1e-9 m. Bad maps, topics and messages are
+# refused with where and why. Skipped (77) without Debian's python3-rosbag.
+set -u
+BIN=${LEGATO_BIN:?}
+SRC=${LEGATO_SOURCE_DIR:?}
+PY=${PYTHON:-/usr/bin/python3}
 "$PY" -c "import rosbag, yaml, sensor_msgs.msg, geometry_msgs.msg, tf2_msgs.msg" 2>/dev/null || {
   echo "test_import: skipped: $PY lacks python3-rosbag / python3-yaml (scripts/setup.sh)"
   exit 77
@@ -14,7 +14,8 @@ PYTHON:
 . "$(dirname "$0")/lib.sh"
 IMP="$BIN/legato-import"
 EST="$BIN/legato-estimate"
-#-- -- CSV with a column map -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -
+
+# ---- CSV with a column map ---------------------------------------------------------------------
 cat >"$TMP/log.csv" <<'CSV'
 t_ms,wx,wy,wz,ax,ay,az,hip_pos,hip_vel,knee_pos,knee_vel,fz,px,py,pz,roll,pitch,yaw
 0,1,0,0,0,0,1,10,0,20,0,100,0,0,0.5,0,0,90
@@ -53,11 +54,11 @@ grep -q "log.csv:7: time 35000000 ns is not after the previous row's (40000000 n
   fail "imu.csv row 1 with units: $(sed -n 2p "$TMP/csv/imu.csv")"
 [ "$(head -1 "$TMP/csv/joints.csv")" = "time_ns,hip_q,hip_qd,knee_q,knee_qd" ] || fail "joints.csv header"
 [ "$(head -1 "$TMP/csv/contacts.csv")" = "time_ns,leg_fz" ] || fail "contacts.csv header"
-#yaw 90 deg : qz = qw = sqrt(1 / 2)
+# yaw 90 deg: qz = qw = sqrt(1/2)
 sed -n 3p "$TMP/csv/ground_truth.tum" | grep -q "^0.010000000 0.01 0.0 0.5 0.0 0.0 0.707106781186547[56] 0.707106781186547[56]$" ||
   fail "truth row: $(sed -n 3p "$TMP/csv/ground_truth.tum")"
 grep -q "^format_version: 2$" "$TMP/csv/dataset.yaml" || fail "dataset.yaml version"
-#A map naming a column that is not there : the map's file and line.
+# A map naming a column that is not there: the map's file and line.
 sed 's/\[wx, wy, wz\]/[wx, wy, w_z]/' "$TMP/map.yaml" >"$TMP/badmap.yaml"
 expect 2 "badmap.yaml:3: imu.gyro.2: column 'w_z' is not in" "missing column" -- "$PY" "$IMP" csv --map "$TMP/badmap.yaml" "$TMP/log.csv" --out "$TMP/x"
 sed 's/unit: ms/unit: fortnights/' "$TMP/map.yaml" >"$TMP/badunit.yaml"
@@ -66,22 +67,12 @@ printf 'time: {column: t_ms}\nimu: {gyro: [wx]}\n' >"$TMP/short.yaml"
 expect 2 "expected a list of 3 column names" "short gyro list" -- "$PY" "$IMP" csv --map "$TMP/short.yaml" "$TMP/log.csv" --out "$TMP/x"
 expect 2 "cannot read" "missing log" -- "$PY" "$IMP" csv --map "$TMP/map.yaml" "$TMP/none.csv" --out "$TMP/x"
 
-#-- -- ROS 1 bag round trip -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- --
+# ---- ROS 1 bag round trip ----------------------------------------------------------------------
 CFG="$SRC/config/hyq.yaml"
 "$BIN/legato-sim" record --scenario exp1 --duration 14 --imu fog --no-camera --no-lidar \
-  --out "$TMP/rec" >/dev/null || {
-  echo "FAIL: legato-sim record";
-  exit 1;
-}
-"$PY"
-    "$SRC/offline/tests/write_sim_bag.py"
-    "$TMP/rec"
-    "$CFG"
-    "$TMP/run.bag" ||
-{
-  echo "FAIL: writing the bag";
-  exit 1;
-}
+  --out "$TMP/rec" >/dev/null || { echo "FAIL: legato-sim record"; exit 1; }
+"$PY" "$SRC/offline/tests/write_sim_bag.py" "$TMP/rec" "$CFG" "$TMP/run.bag" ||
+  { echo "FAIL: writing the bag"; exit 1; }
 expect 0 "/vicon/base" "bag --list" -- "$PY" "$IMP" bag "$TMP/run.bag" --list
 grep -q "/joint_states  sensor_msgs/JointState  14000 messages" "$TMP/o" || fail "--list: $(cat "$TMP/o")"
 expect 0 "wrote" "bag import" -- "$PY" "$IMP" bag "$TMP/run.bag" --out "$TMP/bag" --config "$CFG" \
@@ -92,7 +83,7 @@ grep -q "joints are not the config's; ignored\|l_shoulder_pitch are not the conf
   fail "the arm joint was not reported as ignored: $(cat "$TMP/e")"
 grep -q "imu.csv: 14000 samples" "$TMP/o" || fail "IMU samples: $(cat "$TMP/o")"
 [ "$(head -1 "$TMP/bag/contacts.csv" | cut -d, -f1-4)" = "time_ns,LF_fx,LF_fy,LF_fz" ] || fail "contacts.csv"
-#The estimator told the simulated IMU's noise, as legato-sim run tells it.
+# The estimator told the simulated IMU's noise, as legato-sim run tells it.
 gyro=$(sed -n 's/^imu_noise: {gyro_noise_density: \([^,]*\), accel_noise_density: \([^}]*\)}/\1/p' "$TMP/rec/dataset.yaml")
 accel=$(sed -n 's/^imu_noise: {gyro_noise_density: \([^,]*\), accel_noise_density: \([^}]*\)}/\2/p' "$TMP/rec/dataset.yaml")
 [ -n "$gyro" ] && [ -n "$accel" ] || fail "dataset.yaml has no imu_noise"
@@ -113,12 +104,12 @@ for ra, rb in zip(a, b):
 print(f"round trip: {len(a)} poses, largest position difference {worst:.3g} m")
 assert worst <= 1e-9, worst
 PY
-#tf as the truth : the base's transform picked out by its child frame.
+# tf as the truth: the base's transform picked out by its child frame.
 expect 0 "wrote" "tf truth" -- "$PY" "$IMP" bag "$TMP/run.bag" --out "$TMP/tf" --imu-topic /imu/data \
   --joints-topic /joint_states --truth-topic /tf --truth-frame base_link --quiet
 grep -q "ground_truth.tum: 1400 poses" "$TMP/o" || fail "tf truth poses: $(cat "$TMP/o")"
 
-#-- -- bad bags -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- -- --
+# ---- bad bags ----------------------------------------------------------------------------------
 "$PY" "$SRC/offline/tests/write_sim_bag.py" "$TMP/rec" "$CFG" "$TMP/bad.bag" --bad || fail "bad bag"
 expect 0 "wrote" "bad messages" -- "$PY" "$IMP" bag "$TMP/bad.bag" --out "$TMP/badbag" --config "$CFG" \
   --imu-topic /imu/data --joints-topic /joint_states --truth-topic /vicon/base
