@@ -185,6 +185,8 @@ estimator:
     impact_sigma: 0.1                # m/s added while a stance foot has an impact
     spread_gain: 1.0                 # gain on the weighted spread of the feet's velocities
     joint_velocity_noise: 0.01       # rad/s, 1-sigma of each joint velocity
+    joint_velocity_source: drives    # drives: as reported | differentiated: from the positions
+    joint_velocity_filter_s: 0.0     # s, low-pass time constant on differentiated rates (0: none)
     min_contact_probability: 0.2     # feet below this contact probability do not vote
     min_stance_legs: 1               # fewer voting feet than this: no update this tick
     max_speed: 3.0                   # m/s, larger combined velocities are refused
@@ -195,7 +197,7 @@ estimator:
     chi2_3dof: 16.27                 # 99.9 % quantile, 3 degrees of freedom
     chi2_4dof: 18.47                 # 99.9 % quantile, 4 degrees of freedom (AICP position + yaw)
     chi2_6dof: 22.46                 # 99.9 % quantile, 6 degrees of freedom
-    max_consecutive_refusals: 50     # leg odometry refused this often in a row: forced update
+    max_refused_s: 0.05              # s: leg odometry refused this long in a row: forced update
 
   corrections:                   # delayed VO / AICP corrections, bounded re-filtering (Fig. 6)
     max_refilter_steps_per_tick: 8   # B: history entries re-filtered per tick; catch-up of a

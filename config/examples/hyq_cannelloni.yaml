@@ -193,7 +193,7 @@ estimator:
     chi2_3dof: 16.27                 # 99.9 % quantile, 3 degrees of freedom
     chi2_4dof: 18.47                 # 99.9 % quantile, 4 degrees of freedom (AICP position + yaw)
     chi2_6dof: 22.46                 # 99.9 % quantile, 6 degrees of freedom
-    max_consecutive_refusals: 50     # leg odometry refused this often in a row: forced update
+    max_refused_s: 0.05              # s: leg odometry refused this long in a row: forced update
 
   corrections:                   # delayed VO / AICP corrections, bounded re-filtering (Fig. 6)
     max_refilter_steps_per_tick: 8   # B: history entries re-filtered per tick; catch-up of a

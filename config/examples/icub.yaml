@@ -58,19 +58,17 @@ robot:
           axis: [-1, 0, 0]
       foot: {xyz: [0, 0, -0.0645], radius: 0.0}   # the sole frame's origin
 
-# What differs from HyQ's defaults (docs/tuning.md), and why: the robot and its sensors.
+# What differs from HyQ's defaults (docs/tuning.md, "Defaults that were made for HyQ"), and why:
+# the robot and its sensors, not this log's ground truth.
 estimator:
-  nominal_dt_s: 0.01             # s: the log's 100 Hz (the robot's logging rate)
-  max_dt_s: 0.05                 # s: five periods
-  imu_noise:                     # an Xsens MTi (MEMS) on root_link; MTi-600-class data sheet
-    gyro_noise_density: 1.2e-4       # rad/s/sqrt(Hz) (0.007 deg/s/sqrt(Hz))
-    accel_noise_density: 5.9e-4      # m/s^2/sqrt(Hz) (60 ug/sqrt(Hz))
-    gyro_bias_random_walk: 2.0e-5    # rad/s^2/sqrt(Hz)
-    accel_bias_random_walk: 1.0e-4   # m/s^3/sqrt(Hz)
+  # nominal_dt_s is left out: the IMU's period is taken from the data (the log's 100 Hz).
+  max_dt_s: 0.05                 # s: five periods at 100 Hz
+  imu_noise:
+    preset: xsens_mti_600        # an Xsens MTi on root_link (the data sheet's figures)
   init:
-    # A humanoid that balances is never as still as a quadruped on four feet: its base sways
-    # by a few cm/s while standing. The standing window takes that sway (MEMS accelerometer
-    # noise at 100 Hz is 6e-3 m/s^2; the sway's accelerations are well below 1 m/s^2).
+    # A humanoid that balances is never as still as a quadruped on four feet: its base sways by
+    # a few cm/s while standing (the MEMS accelerometer's own noise at 100 Hz is 6e-3 m/s^2; the
+    # sway's accelerations stay well below 1 m/s^2).
     max_accel_std: 1.0               # m/s^2
     max_gyro_std: 0.05               # rad/s
     level_mount_from_feet: false     # needs three point feet; a biped stands on two soles
@@ -82,4 +80,11 @@ estimator:
     impact_force_rate: 4000.0        # N/s: a tenth of HyQ's, for a robot of a third of its mass
                                      # sampled ten times slower
   leg_odometry:
+    # The point of the sole that leg odometry holds still is the sole frame's origin; a flat
+    # foot rolls about its heel and toe while in contact (iCub's sole is about 14 cm long: at
+    # 1 rad/s of roll its origin moves at up to 7 cm/s).
+    sigma0: 0.07                     # m/s
+    # The logged joint velocities under-read the encoders' motion (0.72-0.96 of the position
+    # travel, ../shared/data/icub_walking/README.md): the positions, differentiated.
+    joint_velocity_source: differentiated
     max_speed: 1.5                   # m/s: a walking humanoid

@@ -3,7 +3,7 @@
 # legato_robot_config: the robot and estimator sections alone (robot_config.hpp), with nothing of
 # the drivers, the runtime or the link: what offline users and the installed package link.
 set(LEGATO_ROBOT_CONFIG_SOURCES src/robot_config.cpp src/config_error.cpp src/yaml_reader.cpp
-    src/robot_section.cpp src/estimator_section.cpp)
+    src/robot_section.cpp src/estimator_section.cpp src/imu_presets.cpp)
 add_library(legato_robot_config STATIC ${LEGATO_ROBOT_CONFIG_SOURCES})
 target_include_directories(legato_robot_config
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

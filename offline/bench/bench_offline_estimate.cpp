@@ -49,7 +49,7 @@ void BM_OfflineEstimateExp1Minute(benchmark::State& state) {
   for (auto _ : state) {
     const offline::EstimateResult r = offline::run_estimate(hyq(), dir, o);
     data_s = r.data_duration_s;
-    benchmark::DoNotOptimize(r.ddt.xyz);
+    benchmark::DoNotOptimize(r.metrics.ddt.xyz);
   }
   state.counters["data_s"] = data_s;
   state.counters["realtime_factor"] = benchmark::Counter(

@@ -127,6 +127,15 @@ def quat_from_rpy(roll, pitch, yaw):
             cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
 
 
+def to_quat(kind, v):
+    """(w, x, y, z) of an orientation read as rpy, wxyz or xyzw; None if it is not one."""
+    if kind == "rpy":
+        return quat_from_rpy(*v)
+    if kind == "wxyz":
+        return unit_quat(v)
+    return unit_quat((v[3], v[0], v[1], v[2]))
+
+
 def unit_quat(q):
     n = math.sqrt(sum(c * c for c in q))
     if not (n > 0.5 and n < 1.5):
@@ -154,7 +163,8 @@ def quote(s):
 
 def prepare_out(out):
     os.makedirs(out, exist_ok=True)
-    for name in ("imu.csv", "joints.csv", "contacts.csv", "ground_truth.tum", "corrections.csv"):
+    for name in ("imu.csv", "joints.csv", "contacts.csv", "ground_truth.tum", "corrections.csv",
+                 "orientation.csv"):
         p = os.path.join(out, name)
         if os.path.exists(p):
             os.remove(p)
@@ -292,7 +302,7 @@ def import_csv(args):
         t_scale = unit(t, "unit", TIME_UNITS, "s", "time")
 
         imu_m = m.section("imu")
-        m.check_keys(imu_m, ["gyro", "accel", "gyro_unit", "accel_unit"], "imu")
+        m.check_keys(imu_m, ["gyro", "accel", "gyro_unit", "accel_unit", "orientation"], "imu")
         gyro = cols(imu_m.get("gyro"), 3, "imu", "gyro")
         accel = cols(imu_m.get("accel"), 3, "imu", "accel")
         gyro_scale = unit(imu_m, "gyro_unit", RATE_UNITS, "rad/s", "imu")
@@ -343,28 +353,30 @@ def import_csv(args):
                 m.fail(f"unknown foot input '{kind}' (wrench, normal_force, contact)", "feet", leg)
             foot_cols.append((leg, kind, c))
 
+        def orientation(o, *keys):
+            """(kind, columns, scale) of an orientation entry of the map."""
+            if not isinstance(o, dict):
+                m.fail("expected {rpy: [r, p, y], unit: rad|deg} or {quaternion_wxyz: [...]} or "
+                       "{quaternion_xyzw: [...]}", *keys)
+            m.check_keys(o, ["rpy", "quaternion_wxyz", "quaternion_xyzw", "unit"], *keys)
+            if "rpy" in o:
+                return ("rpy", cols(o["rpy"], 3, *keys, "rpy"),
+                        unit(o, "unit", ANGLE_UNITS, "rad", *keys))
+            if "quaternion_wxyz" in o:
+                return ("wxyz", cols(o["quaternion_wxyz"], 4, *keys, "quaternion_wxyz"), 1.0)
+            if "quaternion_xyzw" in o:
+                return ("xyzw", cols(o["quaternion_xyzw"], 4, *keys, "quaternion_xyzw"), 1.0)
+            m.fail("needs rpy, quaternion_wxyz or quaternion_xyzw", *keys)
+
+        # The IMU's own attitude filter (optional): orientation.csv, for the reference odometry.
+        imu_rot = orientation(imu_m["orientation"], "imu", "orientation") \
+            if "orientation" in imu_m else None
         truth_m = m.section("truth", required=False)
         truth_pos = truth_rot = None
         if truth_m is not None:
             m.check_keys(truth_m, ["position", "orientation"], "truth")
             truth_pos = cols(truth_m.get("position"), 3, "truth", "position")
-            o = truth_m.get("orientation")
-            if not isinstance(o, dict):
-                m.fail("expected {rpy: [r, p, y], unit: rad|deg} or {quaternion_wxyz: [...]} or "
-                       "{quaternion_xyzw: [...]}", "truth", "orientation")
-            m.check_keys(o, ["rpy", "quaternion_wxyz", "quaternion_xyzw", "unit"],
-                         "truth", "orientation")
-            if "rpy" in o:
-                truth_rot = ("rpy", cols(o["rpy"], 3, "truth", "orientation", "rpy"),
-                             unit(o, "unit", ANGLE_UNITS, "rad", "truth", "orientation"))
-            elif "quaternion_wxyz" in o:
-                truth_rot = ("wxyz", cols(o["quaternion_wxyz"], 4, "truth", "orientation",
-                                          "quaternion_wxyz"), 1.0)
-            elif "quaternion_xyzw" in o:
-                truth_rot = ("xyzw", cols(o["quaternion_xyzw"], 4, "truth", "orientation",
-                                          "quaternion_xyzw"), 1.0)
-            else:
-                m.fail("needs rpy, quaternion_wxyz or quaternion_xyzw", "truth", "orientation")
+            truth_rot = orientation(truth_m.get("orientation"), "truth", "orientation")
 
         prepare_out(args.out)
         refusals = Refusals(args.quiet)
@@ -374,6 +386,8 @@ def import_csv(args):
         contacts = Stream(os.path.join(args.out, "contacts.csv"), contact_header) \
             if foot_cols else None
         truth = TumStream(os.path.join(args.out, "ground_truth.tum")) if truth_pos else None
+        attitude = Stream(os.path.join(args.out, "orientation.csv"),
+                          ["time_ns", "qw", "qx", "qy", "qz"]) if imu_rot else None
         last_t = None
         for line_no, line in enumerate(f, start=2):
             if not line.strip() or line.lstrip().startswith("#"):
@@ -416,6 +430,7 @@ def import_csv(args):
                     fv += [num(k) for k in c]
                 tp = [num(c) for c in truth_pos] if truth_pos else None
                 tr = [num(c) * truth_rot[2] for c in truth_rot[1]] if truth_rot else None
+                ir = [num(c) * imu_rot[2] for c in imu_rot[1]] if imu_rot else None
             except ValueError as e:
                 refusals.add("malformed", f"{where}: {e}; row refused")
                 continue
@@ -428,19 +443,21 @@ def import_csv(args):
             joints.write(t_ns, jv)
             if contacts:
                 contacts.write(t_ns, fv)
-            if truth and tp is not None:
-                if truth_rot[0] == "rpy":
-                    q = quat_from_rpy(*tr)
-                elif truth_rot[0] == "wxyz":
-                    q = unit_quat(tr)
+            if attitude:
+                q = to_quat(imu_rot[0], ir)
+                if q is None or not finite(list(q)):
+                    refusals.add("orientation_bad", f"{where}: the IMU's attitude is NaN or its "
+                                                    "quaternion not unit; attitude row refused")
                 else:
-                    q = unit_quat((tr[3], tr[0], tr[1], tr[2]))
+                    attitude.write(t_ns, list(q))
+            if truth and tp is not None:
+                q = to_quat(truth_rot[0], tr)
                 if q is None or not finite(tp + list(q)):
                     refusals.add("truth_bad", f"{where}: the truth pose is NaN or its "
                                               "quaternion not unit; truth row refused")
                 else:
                     truth.write(t_ns, tp, q)
-    for s in (imu, joints, contacts, truth):
+    for s in (imu, joints, contacts, truth, attitude):
         if s:
             s.close()
     description = m.data.get("description", f"imported from {os.path.basename(args.log)}")
@@ -573,6 +590,7 @@ def import_bag(args):
     refusals = Refusals(args.quiet)
     imu = Stream(os.path.join(args.out, "imu.csv"),
                  ["time_ns", "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"])
+    attitude = None  # orientation.csv, when the Imu messages carry their filter's attitude
     joints = None
     joint_order = None  # the data names written, in order
     has_effort = False
@@ -628,6 +646,15 @@ def import_bag(args):
                 refusals.add("non_finite", f"{where}: a NaN or infinite IMU value; refused")
             elif in_order(topic, t_ns):
                 imu.write(t_ns, v)
+                # sensor_msgs/Imu: orientation_covariance[0] == -1 means "no orientation".
+                o = msg.orientation
+                if msg.orientation_covariance[0] != -1.0 and (o.w or o.x or o.y or o.z):
+                    q = unit_quat((o.w, o.x, o.y, o.z))
+                    if q is not None and finite(list(q)):
+                        if attitude is None:
+                            attitude = Stream(os.path.join(args.out, "orientation.csv"),
+                                              ["time_ns", "qw", "qx", "qy", "qz"])
+                        attitude.write(t_ns, list(q))
         elif ty == JOINT_TYPE:
             names = list(msg.name)
             if joint_order is None:
@@ -715,7 +742,7 @@ def import_bag(args):
     bag.close()
     if joints is None:
         joints = Stream(os.path.join(args.out, "joints.csv"), ["time_ns"])
-    for s in (imu, joints, contacts, truth):
+    for s in (imu, joints, contacts, truth, attitude):
         if s:
             s.close()
     write_dataset_yaml(args.out, f"imported from {os.path.basename(args.bag)}",

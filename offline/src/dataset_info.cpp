@@ -61,6 +61,7 @@ DatasetInfo read_dataset_info(const std::string& dir) {
   if (const YAML::Node d = root["description"]; d && d.IsScalar()) info.description = d.Scalar();
   info.has_contacts = fs::is_regular_file(dir + "/contacts.csv", ec);
   info.has_corrections = fs::is_regular_file(dir + "/corrections.csv", ec);
+  info.has_orientation = fs::is_regular_file(dir + "/orientation.csv", ec);
   for (const char* name : {"ground_truth.tum", "ground_truth.csv"}) {
     if (fs::is_regular_file(dir + "/" + name, ec)) {
       info.truth_file = dir + "/" + name;

@@ -6,15 +6,48 @@
 #include <memory>
 #include <optional>
 
+#include "legato/offline/naive_odometry.hpp"
 #include "legato/offline/truth_stream.hpp"
 
 namespace legato::offline {
 namespace {
 
-/// The estimator of the run: the config's, with the re-filtering budget asked for.
-EstimatorParams run_params(const config::RobotConfig& robot, const EstimateOptions& o) {
+/// The median step of the first 1000 samples of imu.csv, s (0 with fewer than two).
+double median_imu_period(const std::string& path) {
+  RefusalLog quiet;
+  ImuStream imu(path, quiet);
+  ImuSample s;
+  std::vector<TimeNs> steps;
+  TimeNs last = 0;
+  bool first = true;
+  while (steps.size() < 1000 && imu.next(s)) {
+    if (!first) steps.push_back(s.time_ns - last);
+    last = s.time_ns;
+    first = false;
+  }
+  if (steps.empty()) return 0.0;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  return 1e-9 * static_cast<double>(steps[steps.size() / 2]);
+}
+
+/// The estimator of the run: the config's, with the re-filtering budget asked for, and the IMU
+/// period of the data when the config does not give one.
+EstimatorParams run_params(const config::RobotConfig& robot, const DatasetInfo& info,
+                           const EstimateOptions& o, EstimateResult& r) {
   EstimatorParams p = robot.estimator;
   if (o.refilter_budget > 0) p.corrections.max_refilter_steps_per_tick = o.refilter_budget;
+  if (!robot.nominal_dt_given) {
+    const double dt = median_imu_period(info.dir + "/imu.csv");
+    if (dt > 0.0) {
+      if (dt > p.max_dt_s)
+        throw DatasetError(info.dir + "/imu.csv: the IMU's median period (" + std::to_string(dt) +
+                           " s) is longer than estimator.max_dt_s (" + std::to_string(p.max_dt_s) +
+                           " s): set max_dt_s to a few periods");
+      p.nominal_dt_s = dt;
+      r.nominal_dt_from_data = true;
+    }
+  }
+  r.nominal_dt_s = p.nominal_dt_s;
   return p;
 }
 
@@ -35,6 +68,16 @@ void check_rates(const EstimateResult& r, const EstimatorParams& p,
 
 }  // namespace
 
+void TrajectoryMetrics::evaluate() {
+  eval::express_in_truth_world(estimate, truth);
+  distance_m = eval::path_length_m(truth);
+  ddt = eval::drift_per_distance_traveled(estimate, truth);
+  ate = eval::absolute_trajectory_error(estimate, truth);
+  ate_yaw = eval::absolute_trajectory_error_yaw(estimate, truth);
+  rpe = eval::relative_pose_error(estimate, truth, 1.0);
+  end_point_drift_cm_per_m = eval::end_point_drift_cm_per_m(estimate, truth);
+}
+
 EstimateResult run_estimate(const config::RobotConfig& robot, const std::string& dataset_dir,
                             const EstimateOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -53,10 +96,15 @@ EstimateResult run_estimate(const config::RobotConfig& robot, const std::string&
     corrections = std::make_unique<CorrectionStream>(r.info.dir + "/corrections.csv", r.refusals);
   std::unique_ptr<TruthStream> truth;
   if (!o.truth_file.empty()) truth = std::make_unique<TruthStream>(o.truth_file, r.refusals);
+  std::unique_ptr<NaiveOdometry> baseline;
+  if (truth && r.info.has_orientation && r.info.has_contacts) {
+    // Its own readers of the files, and refusals of its own: the estimator's are not counted twice.
+    baseline = std::make_unique<NaiveOdometry>(robot, r.info, r.baseline_refusals);
+  }
 
-  const EstimatorParams params = run_params(robot, o);
+  const EstimatorParams params = run_params(robot, r.info, o, r);
   auto est = std::make_unique<Estimator>(robot.robot, params);
-  const auto bin_ns = static_cast<TimeNs>(std::llround(1e9 / o.eval_rate_hz));
+  const auto bin_ns = static_cast<TimeNs>(std::llround(1e9 / std::clamp(o.eval_rate_hz, 1.0, 1e4)));
   std::optional<TimedCorrection> next_correction;
   bool corrections_done = !corrections;
   std::vector<TimeNs> periods;
@@ -69,8 +117,11 @@ EstimateResult run_estimate(const config::RobotConfig& robot, const std::string&
   JointSample joints;
   BaseStateEstimate published;
   while (samples.next(imu, joints)) {
-    if (r.imu.used == 0 && r.first_ns == 0) r.first_ns = imu.time_ns;
-    if (r.last_ns != 0 && periods.size() < 1000) periods.push_back(imu.time_ns - r.last_ns);
+    if (r.imu.used == 0) {
+      r.first_ns = imu.time_ns;
+    } else if (periods.size() < 1000) {
+      periods.push_back(imu.time_ns - r.last_ns);
+    }
     r.last_ns = imu.time_ns;
     ++r.imu.used;
     est->tick(imu, joints, [&](const BaseStateEstimate& e) { published = e; });
@@ -115,8 +166,14 @@ EstimateResult run_estimate(const config::RobotConfig& robot, const std::string&
       if (truth && first_of_bin) {
         eval::PosePoint t;
         if (truth->at(imu.time_ns, t)) {
-          r.estimate.push_back({published.time_ns, published.position, published.orientation});
-          r.truth_poses.push_back(t);
+          r.metrics.estimate.push_back(
+              {published.time_ns, published.position, published.orientation});
+          r.metrics.truth.push_back(t);
+          eval::PosePoint b;
+          if (baseline && baseline->update(joints, imu.time_ns, b)) {
+            r.baseline.estimate.push_back(b);
+            r.baseline.truth.push_back(t);
+          }
         }
       }
     }
@@ -154,16 +211,10 @@ EstimateResult run_estimate(const config::RobotConfig& robot, const std::string&
     r.imu_period_median_s = 1e-9 * static_cast<double>(periods[periods.size() / 2]);
   }
   check_rates(r, params, r.warnings);
-  r.has_truth = r.estimate.size() >= 2;
-  if (r.has_truth) {
-    eval::express_in_truth_world(r.estimate, r.truth_poses);
-    r.distance_m = eval::path_length_m(r.truth_poses);
-    r.ddt = eval::drift_per_distance_traveled(r.estimate, r.truth_poses);
-    r.ate = eval::absolute_trajectory_error(r.estimate, r.truth_poses);
-    r.ate_yaw = eval::absolute_trajectory_error_yaw(r.estimate, r.truth_poses);
-    r.rpe = eval::relative_pose_error(r.estimate, r.truth_poses, 1.0);
-    r.end_point_drift_cm_per_m = eval::end_point_drift_cm_per_m(r.estimate, r.truth_poses);
-  }
+  r.has_truth = r.metrics.estimate.size() >= 2;
+  if (r.has_truth) r.metrics.evaluate();
+  r.has_baseline = r.has_truth && r.baseline.estimate.size() >= 2;
+  if (r.has_baseline) r.baseline.evaluate();
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return r;
 }

@@ -9,7 +9,9 @@
 #include <string>
 
 #include "legato/config/robot_config.hpp"
+#include "legato/estimator/kinematics.hpp"
 #include "legato/offline/dataset.hpp"
+#include "legato/offline/naive_odometry.hpp"
 #include "legato/offline/truth_stream.hpp"
 
 namespace legato::offline {
@@ -34,6 +36,7 @@ class DatasetDir : public ::testing::Test {
     write("dataset.yaml", "format_version: 2\ndescription: test\n");
   }
   void TearDown() override { fs::remove_all(dir_); }
+  RefusalLog log_;
   void write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name) << text;
   }
@@ -265,6 +268,33 @@ TEST_F(DatasetDir, TruthIsInterpolatedAndExactWhereItWasSampled) {
   EXPECT_EQ(p.position.x(), 2.0);
   EXPECT_FALSE(t.at(1629990467000000000LL, p));
   EXPECT_EQ(log.malformed, 1);
+}
+
+TEST_F(DatasetDir, NaiveOdometryHoldsTheStanceFootAndMovesTheBaseByTheLegs) {
+  // HyQ with an attitude filter reading level, a stance foot that changes at 20 ms, and the
+  // stance leg's knee bending from 20 ms on: the base moves by what the knee does to the foot.
+  write("orientation.csv", "time_ns,qw,qx,qy,qz\n0,1,0,0,0\n");
+  write("contacts.csv",
+        "time_ns,LF_fz,RF_fz,LH_fz,RH_fz\n0,300,100,100,100\n20000000,100,300,100,100\n");
+  NaiveOdometry naive(hyq(), read_dataset_info(dir_.string()), log_);
+  JointSample j;
+  for (int l = 0; l < 4; ++l)
+    j.legs[static_cast<std::size_t>(l)].position = hyq().nominal_q[static_cast<std::size_t>(l)];
+  eval::PosePoint p0, p1, p2;
+  ASSERT_TRUE(naive.update(j, 0, p0));
+  EXPECT_LT(p0.position.norm(), 1e-12);          // the base starts at the origin
+  ASSERT_TRUE(naive.update(j, 20'000'000, p1));  // RF takes over: nothing moved
+  EXPECT_LT((p1.position - p0.position).norm(), 1e-12);
+  // RF's knee bends by 0.1 rad: the base moves opposite to what that does to the foot.
+  JointSample bent = j;
+  bent.legs[1].position[2] += 0.1;
+  ASSERT_TRUE(naive.update(bent, 30'000'000, p2));
+  LegKinematics a, b;
+  leg_forward_kinematics(hyq().robot.legs[1], j.legs[1].position, a);
+  leg_forward_kinematics(hyq().robot.legs[1], bent.legs[1].position, b);
+  EXPECT_LT((p2.position - p1.position + (b.foot_position - a.foot_position)).norm(), 1e-12);
+  EXPECT_GT((p2.position - p1.position).norm(), 0.01);
+  EXPECT_EQ(log_.total_rows(), 0);
 }
 
 }  // namespace

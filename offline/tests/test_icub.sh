@@ -26,6 +26,9 @@ cat "$TMP/estimate.txt"
 [ -s "$TMP/report/report.md" ] || fail "no report.md"
 grep -q "IMU: 8851 rows, 8851 used" "$TMP/estimate.txt" || fail "IMU rows"
 grep -q "refused rows: 0" "$TMP/estimate.txt" || fail "refused rows"
+grep -q "naive odometry (reference)" "$TMP/report/report.md" || fail "no reference odometry in report.md"
+grep -q "the estimator's period 10.0[0-9]* ms (from the data" "$TMP/estimate.txt" ||
+  fail "the IMU period was not taken from the data"
 grep -q "warning:" "$TMP/estimate.txt" && fail "warnings on the documented set-up"
 "$PY" - "$TMP/report/results.json" <<'PY' || fail "results.json"
 import json, math, sys
@@ -37,9 +40,15 @@ assert run["ddt_windows"] > 600, run["ddt_windows"]
 assert run["counters"]["lo_updates"] > 5000, run["counters"]
 for k in ("ate_m", "ate_yaw_aligned_m", "end_point_drift_cm_per_m", "yaw_drift_deg_per_s"):
     assert math.isfinite(run[k]), k
-print("iCub: DDT %.2f cm/m, end-point drift %.2f cm/m, ATE %.1f cm, yaw drift %.4f deg/s, "
-      "%.0f x real time" % (run["ddt_cm_per_m"]["xyz"], run["end_point_drift_cm_per_m"],
-                            100 * run["ate_m"], run["yaw_drift_deg_per_s"],
-                            run["realtime_factor"]))
+# The naive foot-anchored odometry beside it, from the Xsens's own attitude and the feet's
+# forces: the reference to beat (its README measures DDT 2.1 cm/m, end-point 1.6 cm/m, ATE 2.3 cm).
+naive = run["baseline_naive_odometry"]
+assert naive["poses"] > 8000, naive["poses"]
+assert 0.5 < naive["ddt_cm_per_m"]["xyz"] < 5.0, naive["ddt_cm_per_m"]
+for name, r in (("legato", run), ("naive odometry", naive)):
+    print("iCub %s: DDT %.2f cm/m, end-point drift %.2f cm/m, ATE %.2f cm, yaw drift %.4f deg/s"
+          % (name, r["ddt_cm_per_m"]["xyz"], r["end_point_drift_cm_per_m"], 100 * r["ate_m"],
+             r["yaw_drift_deg_per_s"]))
+print("%.0f x real time" % run["realtime_factor"])
 PY
 finish test_icub

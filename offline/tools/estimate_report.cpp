@@ -1,5 +1,6 @@
 #include "estimate_report.hpp"
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -28,24 +29,53 @@ std::string json_escape(const std::string& s) {
   return o;
 }
 
-/// The metrics as markdown table rows (shared by the terminal and report.md).
+/// One metrics column: the estimator's or the baseline's.
+std::array<std::string, 8> metric_cells(const TrajectoryMetrics& m) {
+  char b[8][64];
+  std::snprintf(b[0], sizeof b[0], "%.3f cm/m (%d windows)", m.ddt.xyz, m.ddt.windows);
+  std::snprintf(b[1], sizeof b[1], "%.3f / %.3f cm/m", m.ddt.xy, m.ddt.z);
+  std::snprintf(b[2], sizeof b[2], "%.4f deg/s", m.ddt.yaw_drift_deg_per_s);
+  std::snprintf(b[3], sizeof b[3], "%.3f cm/m", m.end_point_drift_cm_per_m);
+  std::snprintf(b[4], sizeof b[4], "%.2f / %.2f cm", 100.0 * m.ate.rmse_m, 100.0 * m.ate.max_m);
+  std::snprintf(b[5], sizeof b[5], "%.2f / %.2f cm", 100.0 * m.ate_yaw.rmse_m,
+                100.0 * m.ate_yaw.max_m);
+  std::snprintf(b[6], sizeof b[6], "%.2f cm / %.3f deg", 100.0 * m.rpe.translation_rmse_m,
+                m.rpe.rotation_rmse_deg);
+  std::snprintf(b[7], sizeof b[7], "%.2f m", m.distance_m);
+  std::array<std::string, 8> cells;
+  for (std::size_t k = 0; k < cells.size(); ++k) cells[k] = b[k];
+  return cells;
+}
+
+/// The metrics as a markdown table (shared by the terminal and report.md): legato's online
+/// estimate, and the naive foot-anchored odometry beside it when the dataset allows one.
 std::string metrics_table(const EstimateResult& r) {
-  char b[1400];
-  std::snprintf(b, sizeof b,
-                "| metric | value |\n|---|---:|\n"
-                "| DDT eq. 10, XYZ (median of %d windows of 10 s) | %.3f cm/m |\n"
-                "| DDT XY / Z | %.3f / %.3f cm/m |\n"
-                "| yaw drift (median) | %.4f deg/s |\n"
-                "| end-point drift | %.3f cm/m |\n"
-                "| ATE after SE(3) alignment (RMSE / max) | %.2f / %.2f cm |\n"
-                "| ATE after yaw + translation alignment (RMSE / max) | %.2f / %.2f cm |\n"
-                "| RPE over 1 s (translation / rotation) | %.2f cm / %.3f deg |\n"
-                "| true path length | %.2f m |\n",
-                r.ddt.windows, r.ddt.xyz, r.ddt.xy, r.ddt.z, r.ddt.yaw_drift_deg_per_s,
-                r.end_point_drift_cm_per_m, 100.0 * r.ate.rmse_m, 100.0 * r.ate.max_m,
-                100.0 * r.ate_yaw.rmse_m, 100.0 * r.ate_yaw.max_m, 100.0 * r.rpe.translation_rmse_m,
-                r.rpe.rotation_rmse_deg, r.distance_m);
-  return b;
+  const std::array<const char*, 8> names = {"DDT eq. 10, XYZ (median of the 10 s windows)",
+                                            "DDT XY / Z",
+                                            "yaw drift (median)",
+                                            "end-point drift",
+                                            "ATE after SE(3) alignment (RMSE / max)",
+                                            "ATE after yaw + translation alignment (RMSE / max)",
+                                            "RPE over 1 s (translation / rotation)",
+                                            "true path length"};
+  const std::array<std::string, 8> mine = metric_cells(r.metrics);
+  std::array<std::string, 8> naive;
+  if (r.has_baseline) naive = metric_cells(r.baseline);
+  std::string t = r.has_baseline
+                      ? "| metric | legato | naive odometry (reference) |\n|---|---:|---:|\n"
+                      : "| metric | legato |\n|---|---:|\n";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    t += "| ";
+    t += names[k];
+    t += " | ";
+    t += mine[k];
+    if (r.has_baseline) {
+      t += " | ";
+      t += naive[k];
+    }
+    t += " |\n";
+  }
+  return t;
 }
 
 std::string summary_text(const ReportNames& n, const EstimateResult& r) {
@@ -55,8 +85,13 @@ std::string summary_text(const ReportNames& n, const EstimateResult& r) {
   o << "dataset " << n.dataset << " (format " << r.info.format_version << ")";
   if (!r.info.description.empty()) o << ": " << r.info.description;
   o << "\nrobot " << n.robot << " from " << n.config << ", " << n.run_config << "\n";
-  std::snprintf(b, sizeof b, "IMU: %ld rows, %ld used; median period %.3f ms; %.1f s of data\n",
-                r.imu.rows, r.imu.used, 1e3 * r.imu_period_median_s, r.data_duration_s);
+  std::snprintf(b, sizeof b,
+                "IMU: %ld rows, %ld used; median period %.3f ms; %.1f s of data; the estimator's "
+                "period %.3f ms (%s)\n",
+                r.imu.rows, r.imu.used, 1e3 * r.imu_period_median_s, r.data_duration_s,
+                1e3 * r.nominal_dt_s,
+                r.nominal_dt_from_data ? "from the data: the config gives no nominal_dt_s"
+                                       : "estimator.nominal_dt_s");
   o << b;
   std::snprintf(b, sizeof b,
                 "joints: %ld rows, %ld used; held up to %.1f ms at an IMU sample; %ld IMU "
@@ -129,7 +164,12 @@ std::string summary_text(const ReportNames& n, const EstimateResult& r) {
       << c.corrections_applied << " applied, " << c.corrections_gated << " gated\n";
   if (!n.truth_file.empty()) {
     o << "truth " << n.truth_file << ": " << r.truth.rows << " rows, " << r.truth.used << " used; "
-      << r.estimate.size() << " poses evaluated\n";
+      << r.metrics.estimate.size() << " poses evaluated";
+    if (r.has_baseline)
+      o << "; the naive foot-anchored odometry (the IMU's own attitude, the hardest-pressing "
+           "foot held still) beside it at "
+        << r.baseline.estimate.size();
+    o << "\n";
   }
   std::snprintf(b, sizeof b, "%.1f s of data in %.3f s: %.0f x real time\n", r.data_duration_s,
                 r.wall_s, r.realtime_factor());
@@ -151,7 +191,8 @@ void print_summary(std::FILE* out, const ReportNames& names, const EstimateResul
 
 void write_report(const std::string& out_dir, const ReportNames& names, const EstimateResult& r) {
   const std::string run = run_folder(names);
-  eval::write_run_folder(out_dir + "/" + run, r.estimate, r.truth_poses, r.ddt);
+  const TrajectoryMetrics& m = r.metrics;
+  eval::write_run_folder(out_dir + "/" + run, m.estimate, m.truth, m.ddt);
   {
     std::ofstream j(out_dir + "/results.json");
     j.precision(9);
@@ -160,10 +201,17 @@ void write_report(const std::string& out_dir, const ReportNames& names, const Es
       << "\",\"duration_s\":" << r.data_duration_s << ",\"paper_reference\":false,\"robot\":\""
       << json_escape(names.robot) << "\",\"runs\":[{\"config\":\"" << names.run_config
       << "\",\"imu\":\"dataset\",\"dir\":\"" << run << "\"";
-    eval::write_metrics_json(j, r.ddt, r.ate, r.rpe, r.distance_m, r.data_duration_s);
-    j << ",\"ate_yaw_aligned_m\":" << r.ate_yaw.rmse_m
-      << ",\"end_point_drift_cm_per_m\":" << r.end_point_drift_cm_per_m
-      << ",\"wall_s\":" << r.wall_s << ",\"realtime_factor\":" << r.realtime_factor()
+    eval::write_metrics_json(j, m.ddt, m.ate, m.rpe, m.distance_m, r.data_duration_s);
+    j << ",\"ate_yaw_aligned_m\":" << m.ate_yaw.rmse_m
+      << ",\"end_point_drift_cm_per_m\":" << m.end_point_drift_cm_per_m;
+    if (r.has_baseline) {
+      const TrajectoryMetrics& n = r.baseline;
+      j << ",\"baseline_naive_odometry\":{\"poses\":" << n.estimate.size();
+      eval::write_metrics_json(j, n.ddt, n.ate, n.rpe, n.distance_m, r.data_duration_s);
+      j << ",\"ate_yaw_aligned_m\":" << n.ate_yaw.rmse_m
+        << ",\"end_point_drift_cm_per_m\":" << n.end_point_drift_cm_per_m << "}";
+    }
+    j << ",\"wall_s\":" << r.wall_s << ",\"realtime_factor\":" << r.realtime_factor()
       << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated
       << ",\"lo_forced\":" << c.lo_forced << ",\"feet_slip_rejected\":" << c.feet_slip_rejected
       << ",\"impacts\":" << c.impacts << "}"
@@ -179,22 +227,22 @@ void write_report(const std::string& out_dir, const ReportNames& names, const Es
       << ",\"unknown_columns\":" << r.refusals.unknown_columns << "}}]}\n";
     if (!j.flush()) throw std::runtime_error("cannot write " + out_dir + "/results.json");
   }
-  std::ofstream m(out_dir + "/report.md");
-  m << "# legato-estimate: " << names.dataset << "\n\n"
-    << "The online estimate (the state published at each IMU sample, before the leg-odometry "
-       "update), against the truth `"
-    << names.truth_file << "` at " << r.estimate.size()
-    << " times. Made by `legato-estimate` (docs/offline.md).\n\n"
-    << metrics_table(r) << "\n## Summary\n\n```\n"
-    << summary_text(names, r);
-  for (const std::string& w : r.warnings) m << "warning: " << w << "\n";
-  m << "```\n\n## Plots\n\n![top view](top_view.png)\n\n![height](height_over_time.png)\n\n"
-    << "![error over time](error_over_time.png)\n\n![DDT](ddt_histogram.png)\n\n"
-    << "Files: `estimate.tum` (every tick, the estimator's own world), `" << run
-    << "/estimate.tum` and `" << run
-    << "/ground_truth.tum` (the evaluated times; the estimate in the truth's world), `" << run
-    << "/ddt_windows.csv`, `results.json`.\n";
-  if (!m.flush()) throw std::runtime_error("cannot write " + out_dir + "/report.md");
+  std::ofstream md(out_dir + "/report.md");
+  md << "# legato-estimate: " << names.dataset << "\n\n"
+     << "The online estimate (the state published at each IMU sample, before the leg-odometry "
+        "update), against the truth `"
+     << names.truth_file << "` at " << m.estimate.size()
+     << " times. Made by `legato-estimate` (docs/offline.md).\n\n"
+     << metrics_table(r) << "\n## Summary\n\n```\n"
+     << summary_text(names, r);
+  for (const std::string& w : r.warnings) md << "warning: " << w << "\n";
+  md << "```\n\n## Plots\n\n![top view](top_view.png)\n\n![height](height_over_time.png)\n\n"
+     << "![error over time](error_over_time.png)\n\n![DDT](ddt_histogram.png)\n\n"
+     << "Files: `estimate.tum` (every tick, the estimator's own world), `" << run
+     << "/estimate.tum` and `" << run
+     << "/ground_truth.tum` (the evaluated times; the estimate in the truth's world), `" << run
+     << "/ddt_windows.csv`, `results.json`.\n";
+  if (!md.flush()) throw std::runtime_error("cannot write " + out_dir + "/report.md");
 }
 
 }  // namespace legato::offline

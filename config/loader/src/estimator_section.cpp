@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "imu_presets.hpp"
 #include "units.hpp"
 
 namespace legato::config::detail {
@@ -98,6 +99,19 @@ void read_leg_odometry(const MapReader& m, LegOdometryParams& p, int num_legs) {
   }
   p.max_speed = m.number_or("max_speed", p.max_speed, Bound::kPositive);
   p.slip_gate = m.number_or("slip_gate", p.slip_gate, Bound::kPositive);
+  if (auto v = m.find("joint_velocity_source")) {
+    const std::string source = v->string();
+    if (source == "drives") {
+      p.joint_velocity_source = JointVelocitySource::kDrives;
+    } else if (source == "differentiated") {
+      p.joint_velocity_source = JointVelocitySource::kDifferentiated;
+    } else {
+      v->fail("must be 'drives' or 'differentiated' (got '" + source + "')");
+    }
+  }
+  p.joint_velocity_filter_s =
+      m.number_or("joint_velocity_filter_s", p.joint_velocity_filter_s, Bound::kNonNegative);
+  if (p.joint_velocity_filter_s > 1.0) m.fail_at("joint_velocity_filter_s", "must be at most 1 s");
 }
 
 void read_gating(const MapReader& m, GatingParams& p) {
@@ -105,9 +119,8 @@ void read_gating(const MapReader& m, GatingParams& p) {
   p.chi2_3dof = m.number_or("chi2_3dof", p.chi2_3dof, Bound::kPositive);
   p.chi2_4dof = m.number_or("chi2_4dof", p.chi2_4dof, Bound::kPositive);
   p.chi2_6dof = m.number_or("chi2_6dof", p.chi2_6dof, Bound::kPositive);
-  if (auto v = m.find("max_consecutive_refusals")) {
-    p.max_consecutive_refusals = read_int_in(*v, 0, 1'000'000'000, ">= 0");
-  }
+  p.max_refused_s = m.number_or("max_refused_s", p.max_refused_s, Bound::kPositive);
+  if (p.max_refused_s > 60.0) m.fail_at("max_refused_s", "must be at most 60 s");
 }
 
 void read_corrections(const MapReader& m, CorrectionParams& p) {
@@ -158,12 +171,20 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
     }
   }
 
-  read_imu_noise(
-      m.optional_map("imu_noise", {"gyro_noise_density", "accel_noise_density",
+  const MapReader noise =
+      m.optional_map("imu_noise", {"preset", "gyro_noise_density", "accel_noise_density",
                                    "gyro_bias_random_walk", "accel_bias_random_walk",
                                    "position_random_walk", "lo_bias_random_walk_horizontal",
-                                   "lo_bias_random_walk_vertical", "lo_bias_window_s"}),
-      p.imu);
+                                   "lo_bias_random_walk_vertical", "lo_bias_window_s"});
+  // A preset first (the IMU's data sheet or Allan fit); the keys given beside it override it.
+  if (auto v = noise.find("preset")) {
+    const std::string name = v->string();
+    const ImuPreset* preset = find_imu_preset(name);
+    if (preset == nullptr)
+      v->fail("unknown IMU preset '" + name + "' (known: " + imu_preset_names() + ")");
+    apply_imu_preset(*preset, p.imu, p.imu_limits);
+  }
+  read_imu_noise(noise, p.imu);
   {
     const MapReader lim = m.optional_map("imu_limits", {"max_angular_rate", "max_specific_force"});
     p.imu_limits.max_angular_rate =
@@ -182,12 +203,20 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
                                  "schmitt_high_n", "impact_force_rate", "impact_hold_s"}),
       p.contact);
   read_leg_odometry(
-      m.optional_map("leg_odometry", {"sigma0", "alpha", "beta", "impact_sigma", "spread_gain",
-                                      "joint_velocity_noise", "min_contact_probability",
-                                      "min_stance_legs", "max_speed", "slip_gate"}),
+      m.optional_map("leg_odometry",
+                     {"sigma0", "alpha", "beta", "impact_sigma", "spread_gain",
+                      "joint_velocity_noise", "joint_velocity_source", "joint_velocity_filter_s",
+                      "min_contact_probability", "min_stance_legs", "max_speed", "slip_gate"}),
       p.leg_odometry, robot.num_legs);
-  read_gating(m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof",
-                                        "max_consecutive_refusals"}),
+  if (const MapReader g =
+          m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof",
+                                    "max_refused_s", "max_consecutive_refusals"});
+      g.has("max_consecutive_refusals")) {
+    g.fail_at("max_consecutive_refusals",
+              "replaced by max_refused_s, in seconds (50 refusals at 1 kHz: 0.05)");
+  }
+  read_gating(m.optional_map("gating",
+                             {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof", "max_refused_s"}),
               p.gating);
   read_corrections(
       m.optional_map("corrections", {"max_refilter_steps_per_tick", "future_tolerance_s",

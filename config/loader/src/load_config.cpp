@@ -22,6 +22,15 @@ LegatoConfig read_document(const YAML::Node& root, const std::string& file) {
   cfg.source_file = file;
   detail::read_robot_and_estimator(top, cfg);
   if (auto drivers = top.find("drivers")) detail::read_drivers_section(*drivers, cfg);
+  // Without estimator.nominal_dt_s, the IMU's period is the one its driver is configured for.
+  if (!cfg.nominal_dt_given && cfg.has_drivers_section) {
+    cfg.estimator.nominal_dt_s = 1.0 / cfg.drivers.imu.rate_hz;
+    if (cfg.estimator.max_dt_s < cfg.estimator.nominal_dt_s)
+      throw ConfigError(file, 0, "estimator.max_dt_s",
+                        "the IMU's period from drivers.imu.rate_hz (" +
+                            std::to_string(cfg.estimator.nominal_dt_s) +
+                            " s) is longer than max_dt_s; set estimator.max_dt_s");
+  }
   cfg.runtime = detail::read_runtime_section(top.optional_map(
       "runtime",
       {"priority", "cpu", "lock_memory", "shm_name", "watchdog_periods", "startup_timeout_s"}));

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -40,6 +41,8 @@ MapReader top_sections(const YAML::Node& root, const std::string& file) {
 /// The robot and estimator sections (shared by load_config and load_robot_config).
 void read_robot_and_estimator(const MapReader& top, RobotConfig& cfg) {
   read_robot_section(top.get("robot"), cfg);
+  if (const std::optional<Value> e = top.find("estimator"); e && e->node().IsMap())
+    cfg.nominal_dt_given = static_cast<bool>(e->node()["nominal_dt_s"]);
   cfg.estimator = read_estimator_section(
       top.optional_map("estimator", {"gravity", "nominal_dt_s", "max_dt_s", "history_span_s",
                                      "bias_mode", "imu_noise", "imu_limits", "init", "contact",

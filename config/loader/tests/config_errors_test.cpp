@@ -2,6 +2,9 @@
 // Every broken file is the small valid one below with one edit that keeps its line numbers.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -269,6 +272,70 @@ TEST(ConfigErrors, ImpossibleEstimatorValues) {
   EXPECT_CONFIG_ERROR(load_error(edit(kLineSchmittLow, "schmitt_low_n: 60", "force_source: feet")),
                       kLineSchmittLow, "estimator.contact.force_source",
                       "must be 'joint_torques', 'foot_sensor' or 'contact_flag'");
+  EXPECT_CONFIG_ERROR(load_error(with_estimator_line("gating: {max_consecutive_refusals: 50}")),
+                      kLineBiasMode, "estimator.gating.max_consecutive_refusals",
+                      "replaced by max_refused_s, in seconds");
+  EXPECT_CONFIG_ERROR(load_error(with_estimator_line("gating: {max_refused_s: 0}")), kLineBiasMode,
+                      "estimator.gating.max_refused_s", "must be > 0");
+}
+
+TEST(ImuPresets, APresetSetsTheNoiseAndRangesAndKeysBesideItOverrideIt) {
+  const std::string head = kBase.substr(0, kBase.find("estimator:"));
+  const LegatoConfig mti = load_config_from_string(
+      head + "estimator:\n  imu_noise: {preset: xsens_mti_600}\n", "p.yaml");
+  EXPECT_NEAR(mti.estimator.imu.gyro_noise_density, 0.007 * kDeg, 1e-15);  // its data sheet
+  EXPECT_NEAR(mti.estimator.imu.accel_noise_density, 60e-6 * 9.80665, 1e-15);
+  EXPECT_NEAR(mti.estimator.imu.gyro_bias_random_walk, 8.0 * kDeg / 3600.0 / std::sqrt(1000.0),
+              1e-15);
+  EXPECT_NEAR(mti.estimator.imu_limits.max_angular_rate, 2000.0 * kDeg, 1e-12);
+  const LegatoConfig kvh = load_config_from_string(
+      head +
+          "estimator:\n  imu_noise: {preset: kvh_1775, accel_noise_density: 2.0e-3}\n"
+          "  imu_limits: {max_specific_force: 50}\n",
+      "p.yaml");
+  EXPECT_NEAR(kvh.estimator.imu.gyro_noise_density, 3.4907e-6, 1e-9);  // 0.012 deg/sqrt(h)
+  EXPECT_EQ(kvh.estimator.imu.accel_noise_density, 2.0e-3);            // the key beside it
+  EXPECT_EQ(kvh.estimator.imu_limits.max_specific_force, 50.0);
+  EXPECT_NEAR(kvh.estimator.imu_limits.max_angular_rate, 490.0 * kDeg, 1e-12);
+  try {
+    load_config_from_string(head + "estimator:\n  imu_noise: {preset: mpu6050}\n", "p.yaml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "estimator.imu_noise.preset");
+    EXPECT_NE(e.message().find("unknown IMU preset 'mpu6050' (known: xsens_mti_600,"),
+              std::string::npos)
+        << e.message();
+    EXPECT_NE(e.message().find("bosch_bmi088"), std::string::npos);
+    EXPECT_NE(e.message().find("microstrain_3dm_gx5"), std::string::npos);
+  }
+}
+
+TEST(NominalPeriod, GivenOrFromTheDriversImuRate) {
+  const std::string head = kBase.substr(0, kBase.find("estimator:"));
+  const RobotConfig given =
+      load_robot_config_from_string(head + "estimator:\n  nominal_dt_s: 0.004\n", "g.yaml");
+  EXPECT_TRUE(given.nominal_dt_given);
+  EXPECT_EQ(given.estimator.nominal_dt_s, 0.004);
+  const RobotConfig absent = load_robot_config_from_string(head, "a.yaml");
+  EXPECT_FALSE(absent.nominal_dt_given);
+  // The full loader takes the IMU's configured rate when the estimator does not say.
+  const LegatoConfig hyq = load_config(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+  std::string text;
+  {
+    std::ifstream in(std::string(LEGATO_SOURCE_DIR) + "/config/hyq.yaml");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t at = text.find("  nominal_dt_s: 0.001");
+  ASSERT_NE(at, std::string::npos);
+  text.erase(at, text.find('\n', at) - at + 1);
+  const std::size_t rate = text.find("rate_hz: 1000");
+  ASSERT_NE(rate, std::string::npos);
+  text.replace(rate, 13, "rate_hz: 400");
+  const LegatoConfig from_drivers = load_config_from_string(text, "hyq_400.yaml");
+  EXPECT_FALSE(from_drivers.nominal_dt_given);
+  EXPECT_DOUBLE_EQ(from_drivers.estimator.nominal_dt_s, 1.0 / 400.0);
+  EXPECT_TRUE(hyq.nominal_dt_given);
+  EXPECT_EQ(hyq.estimator.nominal_dt_s, 0.001);
 }
 
 TEST(RobotConfig, TheRobotAndEstimatorAloneAsLoadConfigReadsThem) {
@@ -423,7 +490,7 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     min_stance_legs: 2
     max_speed: 4.0
     slip_gate: 0.3
-  gating: {chi2_1dof: 6.63, chi2_3dof: 11.34, chi2_4dof: 13.28, chi2_6dof: 16.81, max_consecutive_refusals: 20}
+  gating: {chi2_1dof: 6.63, chi2_3dof: 11.34, chi2_4dof: 13.28, chi2_6dof: 16.81, max_refused_s: 0.02}
   corrections: {max_refilter_steps_per_tick: 12, future_tolerance_s: 0.1, max_in_flight: 32, aicp_fusion: position_yaw}
   imu_limits: {max_angular_rate: 20.0, max_specific_force: 150.0}
 )";
@@ -471,7 +538,7 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_EQ(p.gating.chi2_1dof, 6.63);
   EXPECT_EQ(p.gating.chi2_3dof, 11.34);
   EXPECT_EQ(p.gating.chi2_6dof, 16.81);
-  EXPECT_EQ(p.gating.max_consecutive_refusals, 20);
+  EXPECT_EQ(p.gating.max_refused_s, 0.02);
   EXPECT_EQ(p.gating.chi2_4dof, 13.28);
   EXPECT_EQ(p.corrections.max_refilter_steps_per_tick, 12);
   EXPECT_EQ(p.corrections.future_tolerance_s, 0.1);

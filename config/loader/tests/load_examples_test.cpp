@@ -152,7 +152,7 @@ TEST(HyqConfig, EstimatorSectionEqualsParamsDefaults) {
   EXPECT_EQ(p.gating.chi2_1dof, d.gating.chi2_1dof);
   EXPECT_EQ(p.gating.chi2_3dof, d.gating.chi2_3dof);
   EXPECT_EQ(p.gating.chi2_6dof, d.gating.chi2_6dof);
-  EXPECT_EQ(p.gating.max_consecutive_refusals, d.gating.max_consecutive_refusals);
+  EXPECT_EQ(p.gating.max_refused_s, d.gating.max_refused_s);
   EXPECT_EQ(p.gating.chi2_4dof, d.gating.chi2_4dof);
   EXPECT_EQ(p.corrections.max_refilter_steps_per_tick, d.corrections.max_refilter_steps_per_tick);
   EXPECT_EQ(p.corrections.future_tolerance_s, d.corrections.future_tolerance_s);

@@ -9,6 +9,9 @@ imu:                                     # the Xsens MTi on root_link, in its ow
   gyro_unit: rad/s
   accel: [imu_acc_x, imu_acc_y, imu_acc_z]
   accel_unit: m/s^2
+  # The Xsens's on-board filter (an estimate, not truth): orientation.csv, for the naive
+  # foot-anchored odometry legato-estimate prints beside the estimator as a reference.
+  orientation: {rpy: [imu_filter_rpy_roll, imu_filter_rpy_pitch, imu_filter_rpy_yaw], unit: rad}
 joints:                                  # the twelve leg joints (the arms, torso and neck are
                                          # not legs: left out)
   names: [l_hip_pitch, l_hip_roll, l_hip_yaw, l_knee, l_ankle_pitch, l_ankle_roll,

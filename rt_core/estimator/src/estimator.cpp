@@ -46,10 +46,13 @@ Estimator::Estimator(const RobotModel& model, const EstimatorParams& params)
       t_base_imu_(model.t_base_imu),
       initializer_(params.init),
       contact_(params.contact),
+      joint_rates_(params.leg_odometry.joint_velocity_filter_s),
       leg_odometry_(params.leg_odometry),
       history_(history_capacity(params)),
       pool_(params.corrections.max_in_flight),
       recent_ids_(4 * params.corrections.max_in_flight) {
+  max_lo_refusals_ = static_cast<std::int32_t>(
+      std::clamp(std::round(params.gating.max_refused_s / params.nominal_dt_s), 1.0, 1e9));
   filter_.P = initial_covariance(params_.init);
   set_mounting(model.R_base_imu);
 }
@@ -107,7 +110,7 @@ UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& 
   // term w x x_f changes by (b_hat - b_ref) x mean foot position.
   const Vec3 v_meas =
       in.lo_velocity + (s.x.gyro_bias - gyro_bias_reference_).cross(in.lo_mean_foot);
-  const bool force = consecutive >= params_.gating.max_consecutive_refusals;
+  const bool force = consecutive >= max_lo_refusals_;
   // A body velocity says nothing about yaw: the world vertical, seen from the body, is the axis
   // the update must not rotate about.
   const Vec3 vertical_in_body = s.x.orientation.conjugate() * Vec3::UnitZ();
@@ -267,7 +270,7 @@ void Estimator::predict(const ImuSample& imu) {
   predicted_ = to_base(filter_, flags);
 }
 
-void Estimator::observe_feet(const JointSample& joints, double dt) {
+void Estimator::observe_feet(const JointSample& joints, double dt, bool standing) {
   // Gravity and the contact force are taken in the base frame (z up when the base is level), not
   // through the estimated attitude: the leg-odometry measurement then depends on the inputs only,
   // so re-filtering reproduces it exactly. (A 15 deg tilt changes f_z by 3 %.)
@@ -283,8 +286,10 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
     FootObservation& f = feet_[lu];
     const int n = leg.num_joints;
     const ContactForceSource source = params_.contact.force_source;
+    const bool differentiated =
+        params_.leg_odometry.joint_velocity_source == JointVelocitySource::kDifferentiated;
     const bool is_finite =
-        js.position.head(n).allFinite() && js.velocity.head(n).allFinite() &&
+        js.position.head(n).allFinite() && (differentiated || js.velocity.head(n).allFinite()) &&
         (source != ContactForceSource::kJointTorques || js.torque.head(n).allFinite()) &&
         (source != ContactForceSource::kFootSensor || std::isfinite(js.foot_normal_force));
     if (!js.valid || !is_finite) {
@@ -292,15 +297,25 @@ void Estimator::observe_feet(const JointSample& joints, double dt) {
       if (!is_finite) ++counters_.legs_refused_non_finite;
       f.valid = false;
       contact_.reset(l);
+      joint_rates_.reset(l);
       impact_active_[lu] = false;
       continue;
+    }
+    LegJointVec raw_rate = js.velocity;
+    if (differentiated && !joint_rates_.update(l, js.position, joints.time_ns, raw_rate)) {
+      if (standing) {
+        raw_rate.setZero();  // the standing window: the legs are still
+      } else {
+        f.valid = false;  // no rate yet: the leg's first reading
+        continue;
+      }
     }
     // Raw drive readings to model joint coordinates.
     LegJointVec q = LegJointVec::Zero(), qd = LegJointVec::Zero(), tau = LegJointVec::Zero();
     for (int j = 0; j < n; ++j) {
       const JointModel& jm = leg.joints[static_cast<std::size_t>(j)];
       q[j] = jm.sign * js.position[j] + jm.offset;
-      qd[j] = jm.sign * js.velocity[j];
+      qd[j] = jm.sign * raw_rate[j];
       tau[j] = jm.sign * js.torque[j];
     }
     LegJointVec tau_g;
@@ -412,7 +427,7 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   gyro_bias_reference_ = r.gyro_bias;
 
   // World frame: x, y and yaw at the base's start; z = 0 on the ground under the stance feet.
-  observe_feet(joints, params_.nominal_dt_s);
+  observe_feet(joints, params_.nominal_dt_s, true);
   level_mount(r.mean_specific_force);
   const Mat3 R_wi = r.orientation.toRotationMatrix();
   const Mat3 R_wb = R_wi * R_base_imu_.transpose();

@@ -29,6 +29,7 @@ struct DatasetInfo {
   std::string description;
   bool has_contacts = false;     // contacts.csv
   bool has_corrections = false;  // corrections.csv
+  bool has_orientation = false;  // orientation.csv: the IMU's own attitude filter
   std::string truth_file;        // ground_truth.tum (or .csv) in the folder; empty if none
 };
 

@@ -43,6 +43,18 @@ struct CorrectionStats {
   long pending = 0;  // arrived after the last IMU sample
 };
 
+/// A trajectory's metrics against the truth (the estimator's, or the baseline's).
+struct TrajectoryMetrics {
+  std::vector<eval::PosePoint> estimate, truth;  // the estimate in the truth's world
+  double distance_m = 0.0;
+  eval::DdtResult ddt;
+  eval::AbsoluteTrajectoryError ate, ate_yaw;
+  eval::RelativePoseError rpe;  // over 1 s
+  double end_point_drift_cm_per_m = 0.0;
+  /// Aligns `estimate` to the truth's world (express_in_truth_world) and computes the metrics.
+  void evaluate();
+};
+
 struct EstimateResult {
   DatasetInfo info;
   RefusalLog refusals;
@@ -50,7 +62,9 @@ struct EstimateResult {
   CorrectionStats corrections;
   long samples_without_joints = 0;
   double max_joint_age_s = 0.0;
-  double imu_period_median_s = 0.0;  // measured over the first 1000 steps
+  double imu_period_median_s = 0.0;   // measured over the first 1000 steps
+  double nominal_dt_s = 0.0;          // the estimator's IMU period
+  bool nominal_dt_from_data = false;  // the config gives none: the data's median period
   EstimatorCounters counters;
   MountLevelling mount_levelling;
   TimeNs first_ns = 0, last_ns = 0;
@@ -68,12 +82,12 @@ struct EstimateResult {
   // With a truth: the published estimate (in the truth's world: express_in_truth_world) and the
   // truth at the same times, and the metrics.
   bool has_truth = false;
-  std::vector<eval::PosePoint> estimate, truth_poses;
-  double distance_m = 0.0;
-  eval::DdtResult ddt;
-  eval::AbsoluteTrajectoryError ate, ate_yaw;
-  eval::RelativePoseError rpe;  // over 1 s
-  double end_point_drift_cm_per_m = 0.0;
+  TrajectoryMetrics metrics;
+  /// The naive foot-anchored odometry (naive_odometry.hpp) at the same times, when the dataset
+  /// has the IMU's own attitude (orientation.csv) and foot forces (contacts.csv).
+  bool has_baseline = false;
+  TrajectoryMetrics baseline;
+  RefusalLog baseline_refusals;  // of its own readers (orientation.csv, contacts.csv)
 
   [[nodiscard]] double realtime_factor() const {
     return wall_s > 0.0 ? data_duration_s / wall_s : 0.0;

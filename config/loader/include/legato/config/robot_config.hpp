@@ -20,6 +20,10 @@ struct RobotConfig {
   std::string robot_name;
   RobotModel robot;
   EstimatorParams estimator;
+  /// Whether the file gives estimator.nominal_dt_s. When it does not, the IMU's period is taken
+  /// from what the robot says it is: the drivers' IMU rate (load_config, the `legato` binary) or
+  /// the data (legato-estimate: the median period of the log's first samples).
+  bool nominal_dt_given = false;
   /// joint_names[leg][joint]; empty past each leg's num_joints.
   std::array<std::array<std::string, kMaxJointsPerLeg>, kMaxLegs> joint_names;
   /// Standing posture in radians (model angles); zeros where the file gives none.

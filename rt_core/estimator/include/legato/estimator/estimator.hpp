@@ -18,6 +18,7 @@
 #include "legato/estimator/ekf_update.hpp"
 #include "legato/estimator/history.hpp"
 #include "legato/estimator/imu_process_model.hpp"
+#include "legato/estimator/joint_rate.hpp"
 #include "legato/estimator/leg_odometry.hpp"
 #include "legato/estimator/mount_levelling.hpp"
 #include "legato/estimator/params.hpp"
@@ -88,6 +89,8 @@ class Estimator {
   /// Filter steps (prediction + updates of one history entry) of the last tick, and the most of
   /// any tick: at most 1 + max_refilter_steps_per_tick.
   [[nodiscard]] int last_tick_filter_steps() const { return tick_filter_steps_; }
+  /// Leg-odometry refusals in a row after which the update is forced (gating.max_refused_s).
+  [[nodiscard]] int max_leg_odometry_refusals() const { return max_lo_refusals_; }
   [[nodiscard]] int max_tick_filter_steps() const { return max_tick_filter_steps_; }
   [[nodiscard]] bool refiltering() const { return refiltering_; }
   [[nodiscard]] const History& history() const { return history_; }
@@ -127,7 +130,9 @@ class Estimator {
   void refilter(int budget);
   bool state_at(TimeNs t, NominalState& out) const;
   void finish_initialisation_if_ready(const JointSample& joints);
-  void observe_feet(const JointSample& joints, double dt);
+  /// `standing`: at the end of the standing window, a leg with no joint rate yet (differentiated
+  /// velocities, the first reading) is taken at rest rather than left out.
+  void observe_feet(const JointSample& joints, double dt, bool standing = false);
   void level_mount(const Vec3& mean_specific_force);
   /// R_base_imu_ and what derives from it (q_base_imu_, base_origin_in_imu_, the identity flag).
   void set_mounting(const Mat3& R_base_imu);
@@ -148,6 +153,7 @@ class Estimator {
   StaticInitializer initializer_;
   bool init_window_complete_ = false;
   ContactClassifier contact_;
+  JointRateDifferentiator joint_rates_;
   LegOdometry leg_odometry_;
 
   FilterState filter_{};
@@ -159,6 +165,7 @@ class Estimator {
   std::array<bool, kMaxLegs> impact_active_{};
   LegOdometryMeasurement last_lo_{};
   std::int32_t consecutive_lo_refusals_ = 0;
+  std::int32_t max_lo_refusals_ = 1;             // gating.max_refused_s in ticks of nominal_dt_s
   std::int32_t consecutive_aicp_gated_ = 0;      // AICP poses gated in a row (first evaluations)
   StepKind head_step_kind_ = StepKind::kAnchor;  // how the live filter reached this tick
   Vec3 gyro_bias_reference_ = Vec3::Zero();      // fixed at start: leg odometry's rate offset

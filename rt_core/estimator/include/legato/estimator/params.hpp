@@ -80,13 +80,21 @@ struct ContactParams {
   double impact_hold_s = 0.03;         // an impact keeps its flag this long
 };
 
+/// Where leg odometry's joint velocities come from.
+enum class JointVelocitySource {
+  kDrives,          // LegJointSample::velocity, as the drives report it
+  kDifferentiated,  // the positions differentiated, low-passed (joint_rate.hpp)
+};
+
 struct LegOdometryParams {
-  double sigma0 = 0.02;                  // m/s: nominal 1-sigma of the base velocity measurement
-  double alpha = 0.9;                    // smoothing of the adaptive sigma (per tick)
-  double beta = 0.5;                     // share of sigma0 in the target sigma
-  double impact_sigma = 0.1;             // m/s added while a stance foot has an impact
-  double spread_gain = 1.0;              // multiplies the weighted spread of the feet's velocities
-  double joint_velocity_noise = 0.01;    // rad/s: 1-sigma of each joint velocity
+  double sigma0 = 0.02;                // m/s: nominal 1-sigma of the base velocity measurement
+  double alpha = 0.9;                  // smoothing of the adaptive sigma (per tick)
+  double beta = 0.5;                   // share of sigma0 in the target sigma
+  double impact_sigma = 0.1;           // m/s added while a stance foot has an impact
+  double spread_gain = 1.0;            // multiplies the weighted spread of the feet's velocities
+  double joint_velocity_noise = 0.01;  // rad/s: 1-sigma of each joint velocity
+  JointVelocitySource joint_velocity_source = JointVelocitySource::kDrives;
+  double joint_velocity_filter_s = 0.0;  // s: low-pass time constant of differentiated rates
   double min_contact_probability = 0.2;  // feet below this do not vote
   int min_stance_legs = 1;
   double max_speed = 3.0;  // m/s: larger combined velocities are refused
@@ -101,8 +109,10 @@ struct GatingParams {
   double chi2_4dof = 18.47;
   double chi2_6dof = 22.46;
   /// Leg odometry is gated too, but a velocity residual that stays high means the prior is wrong
-  /// (e.g. after a fall): after this many consecutive refusals the update is forced.
-  int max_consecutive_refusals = 50;
+  /// (e.g. after a fall): refused for this long in a row, the update is forced. In seconds, so
+  /// that the same setting means the same on an IMU at 100 Hz as at 1 kHz (the count of ticks is
+  /// max_refused_s / nominal_dt_s; 50 at HyQ's 1 kHz).
+  double max_refused_s = 0.05;
 };
 
 enum class AicpFusion {
