@@ -150,6 +150,8 @@ grep -q "start-up: the estimator never started" "$TMP/o" || fail "summary lacks 
 # 6. Usage.
 expect 1 "required" "no arguments" -- "$EST"
 expect 1 "not a positive number" "bad budget" -- "$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/o" --refilter-budget x
+expect 1 "a whole number >= 2" "fractional budget" -- "$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/o" --refilter-budget 2.5
+expect 1 "a whole number >= 2" "budget of one" -- "$EST" --config "$CFG" --dataset "$TMP/rec" --out "$TMP/o" --refilter-budget 1
 expect 1 "unknown argument" "unknown flag" -- "$EST" --frobnicate
 
 finish test_estimate_cli

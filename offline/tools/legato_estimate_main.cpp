@@ -10,6 +10,7 @@
 // started), 4 output not written.
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -101,7 +102,13 @@ int main(int argc, char** argv) {
     } else if (a == "--max-joint-age") {
       options.assembly.max_joint_age_s = number("--max-joint-age");
     } else if (a == "--refilter-budget") {
-      options.refilter_budget = static_cast<int>(number("--refilter-budget"));
+      // As corrections.max_refilter_steps_per_tick: a whole number of steps, at least 2.
+      const double b = number("--refilter-budget");
+      if (b != std::floor(b) || b < 2.0) {
+        std::fprintf(stderr, "legato-estimate: --refilter-budget: a whole number >= 2\n");
+        return 1;
+      }
+      options.refilter_budget = static_cast<int>(b);
     } else if (a == "--no-plots") {
       plots = false;
     } else if (a == "--quiet") {

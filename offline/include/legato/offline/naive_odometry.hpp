@@ -34,6 +34,9 @@ class NaiveOdometry {
  public:
   /// Needs the dataset's orientation.csv and a contacts.csv with each leg's normal force.
   NaiveOdometry(const config::RobotConfig& robot, const DatasetInfo& info, RefusalLog& log);
+  // It reads through a pointer to its own stream and keeps the config by reference.
+  NaiveOdometry(const NaiveOdometry&) = delete;
+  NaiveOdometry& operator=(const NaiveOdometry&) = delete;
   /// The baseline's base pose at the tick of `joints` (after SampleAssembly); false until it has
   /// an attitude and a stance foot.
   bool update(const JointSample& joints, TimeNs time_ns, eval::PosePoint& out);
