@@ -22,6 +22,8 @@ HOST_PKGS=(
   # Recorded robot logs (offline/importers): ROS 1 bags without a ROS install, and YAML maps.
   python3-yaml python3-rosbag python3-sensor-msgs python3-geometry-msgs python3-nav-msgs
   python3-tf2-msgs
+  # Robot descriptions (config/urdf): URDF parsing, and KDL to check our kinematics against.
+  liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
 )
 # Cross build for the aarch64 preset; its unit tests run under qemu-user. libyaml-cpp-dev cannot
 # be installed for two architectures at once, so the cross build takes the arm64 runtime library

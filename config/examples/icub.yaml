@@ -1,62 +1,76 @@
 # iCub (iCubGenova04), IIT's humanoid: the robot of the real walking log in
-# ../shared/data/icub_walking (docs/offline.md works through it). Check it with
+# ../shared/data/icub_walking (docs/new_robot.md works through it). Check it with
 # `legato-config-check config/examples/icub.yaml`.
 #
-# The robot: section is iCubGenova04.urdf (the model the log was recorded with) folded into
-# legato's chains: the base is root_link (x backward, y right, z up); each leg's revolute joints
-# from the hip to the ankle, with the fixed joints between them (the force/torque sensor frames)
-# folded into the next joint's origin; the foot is the sole frame's origin (l_sole, r_sole), as a
-# point (radius 0); the IMU is root_link_imu_frame. Link masses are left out: contact comes from
-# the feet's force/torque sensors here, not from joint torques, so the legs' own weight is not
-# needed.
+# The robot: section below was written by
+#   legato-urdf ../shared/data/icub_walking/iCubGenova04.urdf --base root_link \
+#     --imu root_link_imu_frame --leg left=l_sole --leg right=r_sole --contact flat
+# from the URDF the log was recorded with (base root_link: x backward, y right, z up; the
+# force/torque sensor frames folded into the joints; each foot the sole frame, a flat sole).
+# The robot: section of iCub, written by legato-urdf from ../shared/data/icub_walking/iCubGenova04.urdf
+# (base link root_link, IMU link root_link_imu_frame). Fixed joints are folded into the next moving joint's origin and their links' mass
+# into the moving link's. Rotations are rpy in radians, URDF's convention.
+# - leg left: foot l_sole: a flat sole at the link's frame (as asked)
+# - leg right: foot r_sole: a flat sole at the link's frame (as asked)
 robot:
-  name: icub_genova04
-  total_mass: 33.077            # kg, the sum of the URDF's link masses
-  imu: {xyz: [0.085155, -0.011, -0.112309], rpy_deg: [-120.0000062, 0, -90]}   # root_link_imu_frame
-  # The legs: the twelve leg joints of the log, in the URDF's own names.
+  name: iCub
+  total_mass: 33.0766367   # kg, every link of the URDF
+  imu: {xyz: [0.085155, -0.011, -0.112309], rpy: [-2.09439521059, -5.551115123125783e-17, -1.57079632679]}   # root_link_imu_frame
   legs:
     - name: left
       joints:
         - name: l_hip_pitch
-          origin: {xyz: [0.0064515, -0.026, -0.119913], rpy_deg: [0, 0, 180]}
-          axis: [0, -1, 0]
+          origin: {xyz: [0.0064515, -0.026, -0.119913], rpy: [0, 0, 3.1415926535895866]}
+          axis: [-2.22044604925e-16, -1, 0]
+          link: {mass: 0.919725, com: [-0.0005108, 0.0380923, -8.3e-05]}
         - name: l_hip_roll
-          origin: {xyz: [0, 0.0441, 0], rpy_deg: [0, 0, 0]}
-          axis: [1, 0, 0]
+          origin: {xyz: [0, 0.0441, 0]}
+          axis: [1, 0, 2.22044604925e-16]
+          link: {mass: 0.547318, com: [-0.0014388310693235012, 5.017227863915963e-05, -0.05303836240357524]}
         - name: l_hip_yaw
-          origin: {xyz: [-0.0008575, 0, -0.0887], rpy_deg: [0, 0, 0]}
-          axis: [0, 0, 1]
+          origin: {xyz: [-0.0008575, 2.978252742387088e-15, -0.0887]}
+          axis: [0, 2.22044604925e-16, 1]
+          link: {mass: 1.8084, com: [0.0033868, 0.0001018, -0.078916]}
         - name: l_knee
-          origin: {xyz: [0, 0, -0.145825], rpy_deg: [0, 0, 0]}
-          axis: [0, -1, 0]
+          origin: {xyz: [0, 0, -0.145825]}
+          axis: [-2.22044604925e-16, -1, 0]
+          link: {mass: 1.4724, com: [0.0009997, 0.0034969, -0.088567]}
         - name: l_ankle_pitch
-          origin: {xyz: [0, 0, -0.2005], rpy_deg: [0, 0, 0]}
-          axis: [0, 1, 0]
+          origin: {xyz: [0, 0, -0.2005]}
+          axis: [2.22044604925e-16, 1, 0]
+          link: {mass: 0.6798, com: [0.015153000000000002, 0.0009021000000000001, 4.2e-05]}
         - name: l_ankle_roll
-          origin: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}
-          axis: [1, 0, 0]
-      foot: {xyz: [0, 0, -0.0645], radius: 0.0}   # the sole frame's origin
+          origin: {xyz: [0, 0, 0]}
+          axis: [1, 0, 2.22044604925e-16]
+          link: {mass: 0.650453, com: [0.01807687919480731, 0.00316044889915168, -0.05064509075674887]}
+      foot: {xyz: [0, 8.272924284408578e-16, -0.0645], contact: flat}   # l_sole
     - name: right
       joints:
         - name: r_hip_pitch
-          origin: {xyz: [0.0064515, 0.026, -0.119913], rpy_deg: [0, 0, 180]}
-          axis: [0, -1, 0]
+          origin: {xyz: [0.0064515, 0.026, -0.119913], rpy: [0, 0, 3.1415926535895866]}
+          axis: [-2.22044604925e-16, -1, 0]
+          link: {mass: 0.919978, com: [-0.0005145, -0.0380753, -7.1e-05]}
         - name: r_hip_roll
-          origin: {xyz: [0, -0.0441, 0], rpy_deg: [0, 0, 0]}
-          axis: [-1, 0, 0]
+          origin: {xyz: [0, -0.0441, 0]}
+          axis: [-1, 0, -2.22044604925e-16]
+          link: {mass: 0.544573, com: [-0.0012838766986244267, 6.811558982949798e-05, -0.05325958065860774]}
         - name: r_hip_yaw
-          origin: {xyz: [-0.0008575, 0, -0.0887], rpy_deg: [0, 0, 0]}
-          axis: [0, 0, -1]
+          origin: {xyz: [-0.0008575, 2.978252742387088e-15, -0.0887]}
+          axis: [0, -2.22044604925e-16, -1]
+          link: {mass: 1.8035, com: [0.0033998999999999995, -2.91e-05, -0.078954]}
         - name: r_knee
-          origin: {xyz: [0, 0, -0.145825], rpy_deg: [0, 0, 0]}
-          axis: [0, -1, 0]
+          origin: {xyz: [0, 0, -0.145825]}
+          axis: [-2.22044604925e-16, -1, 0]
+          link: {mass: 1.472, com: [0.0012363, -0.0035131, -0.088794]}
         - name: r_ankle_pitch
-          origin: {xyz: [0, 0, -0.2005], rpy_deg: [0, 0, 0]}
-          axis: [0, 1, 0]
+          origin: {xyz: [0, 0, -0.2005]}
+          axis: [2.22044604925e-16, 1, 0]
+          link: {mass: 0.6803, com: [0.0151436, -0.0008686, 4.2e-05]}
         - name: r_ankle_roll
-          origin: {xyz: [0, 0, 0], rpy_deg: [0, 0, 0]}
-          axis: [-1, 0, 0]
-      foot: {xyz: [0, 0, -0.0645], radius: 0.0}   # the sole frame's origin
+          origin: {xyz: [0, 0, 0]}
+          axis: [-1, 0, -2.22044604925e-16]
+          link: {mass: 0.6503509999999999, com: [0.018035716293355437, -0.0031658462005902874, -0.050653735702721185]}
+      foot: {xyz: [0, 8.272924284408578e-16, -0.0645], contact: flat}   # r_sole
 
 # What differs from HyQ's defaults (docs/tuning.md, "Defaults that were made for HyQ"), and why:
 # the robot and its sensors, not this log's ground truth.
@@ -71,7 +85,7 @@ estimator:
     # sway's accelerations stay well below 1 m/s^2).
     max_accel_std: 1.0               # m/s^2
     max_gyro_std: 0.05               # rad/s
-    level_mount_from_feet: false     # needs three point feet; a biped stands on two soles
+    level_mount_from_feet: true      # from the soles' plane (a biped on two flat feet)
   contact:
     force_source: foot_sensor        # the feet's six-axis force/torque sensors (contacts.csv)
     model: logistic                  # p = 0.5 at 100 N: 31 % of the robot's weight (324 N)
@@ -82,7 +96,8 @@ estimator:
   leg_odometry:
     # The point of the sole that leg odometry holds still is the sole frame's origin; a flat
     # foot rolls about its heel and toe while in contact (iCub's sole is about 14 cm long: at
-    # 1 rad/s of roll its origin moves at up to 7 cm/s).
+    # 1 rad/s of roll its origin moves at up to 7 cm/s). A sole turning faster than
+    # sole_max_rate (0.5 rad/s, the default for flat feet) does not vote.
     sigma0: 0.07                     # m/s
     # The logged joint velocities under-read the encoders' motion (0.72-0.96 of the position
     # travel, ../shared/data/icub_walking/README.md): the positions, differentiated.

@@ -45,9 +45,15 @@ for k in ("ate_m", "ate_yaw_aligned_m", "end_point_drift_cm_per_m", "yaw_drift_d
 naive = run["baseline_naive_odometry"]
 assert naive["poses"] > 8000, naive["poses"]
 assert 0.5 < naive["ddt_cm_per_m"]["xyz"] < 5.0, naive["ddt_cm_per_m"]
-# What legato already beats the reference on (Order 9 asks for DDT too, not reached yet).
+# legato beats the reference on all three (flat soles, config from legato-urdf); Order 9's
+# targets are met for end-point drift and ATE (DDT's 1.8 cm/m is not reached yet: 2.07).
+assert run["ddt_cm_per_m"]["xyz"] < naive["ddt_cm_per_m"]["xyz"], "DDT"
 assert run["end_point_drift_cm_per_m"] < naive["end_point_drift_cm_per_m"], "end-point drift"
-assert run["ate_m"] < naive["ate_m"], "ATE" 
+assert run["ate_m"] < naive["ate_m"], "ATE"
+assert run["end_point_drift_cm_per_m"] <= 1.2, run["end_point_drift_cm_per_m"]
+assert run["ate_m"] <= 0.020, run["ate_m"]
+assert run["counters"]["sole_rolling"] > 0, "flat soles: no rolling sole seen"
+assert run["mount_levelling"]["outcome"] == "applied", run["mount_levelling"]  # the soles' plane
 for name, r in (("legato", run), ("naive odometry", naive)):
     print("iCub %s: DDT %.2f cm/m, end-point drift %.2f cm/m, ATE %.2f cm, yaw drift %.4f deg/s"
           % (name, r["ddt_cm_per_m"]["xyz"], r["end_point_drift_cm_per_m"], 100 * r["ate_m"],

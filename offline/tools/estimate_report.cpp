@@ -148,6 +148,15 @@ std::string summary_text(const ReportNames& n, const EstimateResult& r) {
                 static_cast<unsigned long long>(c.legs_stale),
                 static_cast<unsigned long long>(c.legs_refused_non_finite));
   o << b;
+  if (c.sole_updates + c.sole_gated + c.sole_rolling > 0) {
+    std::snprintf(b, sizeof b,
+                  "flat soles (gyro bias from the stance soles' rate): %llu updates, %llu gated, "
+                  "%llu rolling soles left out\n",
+                  static_cast<unsigned long long>(c.sole_updates),
+                  static_cast<unsigned long long>(c.sole_gated),
+                  static_cast<unsigned long long>(c.sole_rolling));
+    o << b;
+  }
   o << "contact (share of running ticks in stance, touchdowns):";
   for (int l = 0; l < r.num_legs; ++l) {
     const auto lu = static_cast<std::size_t>(l);
@@ -214,7 +223,8 @@ void write_report(const std::string& out_dir, const ReportNames& names, const Es
     j << ",\"wall_s\":" << r.wall_s << ",\"realtime_factor\":" << r.realtime_factor()
       << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated
       << ",\"lo_forced\":" << c.lo_forced << ",\"feet_slip_rejected\":" << c.feet_slip_rejected
-      << ",\"impacts\":" << c.impacts << "}"
+      << ",\"impacts\":" << c.impacts << ",\"sole_rolling\":" << c.sole_rolling
+      << ",\"sole_updates\":" << c.sole_updates << ",\"sole_gated\":" << c.sole_gated << "}"
       << ",\"mount_levelling\":{\"outcome\":\"" << mount_levelling_name(r.mount_levelling.outcome)
       << "\",\"angle_deg\":" << r.mount_levelling.angle_rad * kRadToDeg
       << ",\"feet\":" << r.mount_levelling.feet << "}"

@@ -99,6 +99,8 @@ void read_leg_odometry(const MapReader& m, LegOdometryParams& p, int num_legs) {
   }
   p.max_speed = m.number_or("max_speed", p.max_speed, Bound::kPositive);
   p.slip_gate = m.number_or("slip_gate", p.slip_gate, Bound::kPositive);
+  p.sole_rate_sigma = m.number_or("sole_rate_sigma", p.sole_rate_sigma, Bound::kPositive);
+  p.sole_max_rate = m.number_or("sole_max_rate", p.sole_max_rate, Bound::kPositive);
   if (auto v = m.find("joint_velocity_source")) {
     const std::string source = v->string();
     if (source == "drives") {
@@ -203,10 +205,11 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
                                  "schmitt_high_n", "impact_force_rate", "impact_hold_s"}),
       p.contact);
   read_leg_odometry(
-      m.optional_map("leg_odometry",
-                     {"sigma0", "alpha", "beta", "impact_sigma", "spread_gain",
-                      "joint_velocity_noise", "joint_velocity_source", "joint_velocity_filter_s",
-                      "min_contact_probability", "min_stance_legs", "max_speed", "slip_gate"}),
+      m.optional_map(
+          "leg_odometry",
+          {"sigma0", "alpha", "beta", "impact_sigma", "spread_gain", "joint_velocity_noise",
+           "joint_velocity_source", "joint_velocity_filter_s", "min_contact_probability",
+           "min_stance_legs", "max_speed", "slip_gate", "sole_rate_sigma", "sole_max_rate"}),
       p.leg_odometry, robot.num_legs);
   if (const MapReader g =
           m.optional_map("gating", {"chi2_1dof", "chi2_3dof", "chi2_4dof", "chi2_6dof",

@@ -20,13 +20,23 @@ std::string read_name(const Value& v) {
   return name;
 }
 
-/// {xyz: [x, y, z], rpy_deg: [r, p, y]} with rpy_deg optional (zero).
+/// The orientation of a pose: rpy_deg: [r, p, y] in degrees, or rpy: [r, p, y] in radians (as
+/// URDF writes it, and legato-urdf), never both; zero when neither is given.
+Mat3 read_rotation(const MapReader& pose) {
+  const auto rpy_deg = pose.find("rpy_deg");
+  const auto rpy = pose.find("rpy");
+  if (rpy_deg && rpy) rpy->fail("give rpy (radians) or rpy_deg (degrees), not both");
+  Vec3 r = Vec3::Zero();
+  if (rpy_deg) r = rpy_deg->vec3().unaryExpr([](double d) { return deg_to_rad(d); });
+  if (rpy) r = rpy->vec3();
+  return rpy_to_matrix(r.x(), r.y(), r.z());
+}
+
+/// {xyz: [x, y, z], rpy_deg: [r, p, y] | rpy: [r, p, y]} with the orientation optional (zero).
 void read_pose(const Value& v, Vec3& xyz, Mat3& rot) {
-  const MapReader pose = v.map({"xyz", "rpy_deg"});
+  const MapReader pose = v.map({"xyz", "rpy_deg", "rpy"});
   xyz = pose.get("xyz").vec3();
-  Vec3 rpy_deg = Vec3::Zero();
-  if (auto rpy = pose.find("rpy_deg")) rpy_deg = rpy->vec3();
-  rot = rpy_to_matrix(deg_to_rad(rpy_deg.x()), deg_to_rad(rpy_deg.y()), deg_to_rad(rpy_deg.z()));
+  rot = read_rotation(pose);
 }
 
 /// Names already used in one scope (the legs of the robot, the joints of a leg).
@@ -119,9 +129,24 @@ double read_leg(const Value& v, LegModel& leg, std::array<std::string, kMaxJoint
     mass += leg.joints[i].link_mass;
   }
 
-  const MapReader foot = l.get("foot").map({"xyz", "radius"});
+  // foot: {xyz, rpy | rpy_deg, radius, contact: point | flat}: a point or sphere (radius) by
+  // default; a flat sole's frame has its z axis along the sole's normal.
+  const MapReader foot = l.get("foot").map({"xyz", "rpy_deg", "rpy", "radius", "contact"});
   leg.foot_xyz = foot.get("xyz").vec3();
+  leg.foot_rot = read_rotation(foot);
   leg.foot_radius = foot.number_or("radius", 0.0, Bound::kNonNegative);
+  leg.flat_foot = false;
+  if (auto contact = foot.find("contact")) {
+    const std::string kind = contact->string();
+    if (kind == "flat") {
+      leg.flat_foot = true;
+    } else if (kind != "point") {
+      contact->fail("must be point or flat (got '" + kind + "')");
+    }
+  }
+  if (leg.flat_foot && leg.foot_radius > 0.0) {
+    foot.fail_at("radius", "a flat sole has no radius (the sole frame's origin is on the ground)");
+  }
 
   nominal_q.setZero();
   if (auto q_value = l.find("nominal_q_deg")) {

@@ -194,6 +194,31 @@ TEST(ConfigErrors, ImpossibleRobotValues) {
       kLineTotalMass, "robot.total_mass", "sum of the link masses");
 }
 
+TEST(ConfigErrors, FlatSolesAndRotationsInRadians) {
+  // rpy in radians (as legato-urdf writes it) is the same rotation as rpy_deg in degrees.
+  const auto deg = load_config_from_string(
+      edit(kLineImu, "{xyz: [0, 0, 0.05]}", "{xyz: [0, 0, 0.05], rpy_deg: [90, 0, -90]}"), "a");
+  const auto rad = load_config_from_string(
+      edit(kLineImu, "{xyz: [0, 0, 0.05]}",
+           "{xyz: [0, 0, 0.05], rpy: [1.5707963267948966, 0, -1.5707963267948966]}"),
+      "b");
+  EXPECT_LT((deg.robot.R_base_imu - rad.robot.R_base_imu).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_CONFIG_ERROR(load_error(edit(kLineImu, "{xyz: [0, 0, 0.05]}",
+                                      "{xyz: [0, 0, 0.05], rpy: [0, 0, 0], rpy_deg: [0, 0, 0]}")),
+                      kLineImu, "robot.imu.rpy", "not both");
+  // A flat sole: its frame's orientation, and no radius.
+  const auto flat = load_config_from_string(
+      edit(kLineLeg0Foot, "radius: 0.01", "rpy_deg: [180, 0, 0], contact: flat"), "c");
+  EXPECT_TRUE(flat.robot.legs[0].flat_foot);
+  EXPECT_FALSE(flat.robot.legs[1].flat_foot);
+  EXPECT_LT((flat.robot.legs[0].foot_rot - rpy_to_matrix(M_PI, 0, 0)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_CONFIG_ERROR(
+      load_error(edit(kLineLeg0Foot, "radius: 0.01", "radius: 0.01, contact: flat")), kLineLeg0Foot,
+      "robot.legs[0].foot.radius", "a flat sole has no radius");
+  EXPECT_CONFIG_ERROR(load_error(edit(kLineLeg0Foot, "radius: 0.01", "contact: wedge")),
+                      kLineLeg0Foot, "robot.legs[0].foot.contact", "must be point or flat");
+}
+
 TEST(ConfigErrors, TooManyLegsAndJoints) {
   std::string seven_legs = "robot:\n  name: x\n  total_mass: 1\n  imu: {xyz: [0, 0, 0]}\n  legs:\n";
   for (int l = 0; l < 7; ++l) {
@@ -490,6 +515,8 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     min_stance_legs: 2
     max_speed: 4.0
     slip_gate: 0.3
+    sole_rate_sigma: 0.07
+    sole_max_rate: 0.9
   gating: {chi2_1dof: 6.63, chi2_3dof: 11.34, chi2_4dof: 13.28, chi2_6dof: 16.81, max_refused_s: 0.02}
   corrections: {max_refilter_steps_per_tick: 12, future_tolerance_s: 0.1, max_in_flight: 32, aicp_fusion: position_yaw}
   imu_limits: {max_angular_rate: 20.0, max_specific_force: 150.0}
@@ -535,6 +562,8 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_EQ(p.leg_odometry.min_stance_legs, 2);
   EXPECT_EQ(p.leg_odometry.max_speed, 4.0);
   EXPECT_EQ(p.leg_odometry.slip_gate, 0.3);
+  EXPECT_EQ(p.leg_odometry.sole_rate_sigma, 0.07);
+  EXPECT_EQ(p.leg_odometry.sole_max_rate, 0.9);
   EXPECT_EQ(p.gating.chi2_1dof, 6.63);
   EXPECT_EQ(p.gating.chi2_3dof, 11.34);
   EXPECT_EQ(p.gating.chi2_6dof, 16.81);

@@ -265,7 +265,8 @@ void write_json(const std::string& path, const ReportContext& ctx,
         << ",\"realtime_factor\":" << (r.wall_s > 0 ? r.duration_s / r.wall_s : 0.0)
         << ",\"counters\":{\"lo_updates\":" << c.lo_updates << ",\"lo_gated\":" << c.lo_gated
         << ",\"lo_forced\":" << c.lo_forced << ",\"feet_slip_rejected\":" << c.feet_slip_rejected
-        << ",\"impacts\":" << c.impacts << "}"
+        << ",\"impacts\":" << c.impacts << ",\"sole_rolling\":" << c.sole_rolling
+        << ",\"sole_updates\":" << c.sole_updates << ",\"sole_gated\":" << c.sole_gated << "}"
         << ",\"mount_levelling\":{\"outcome\":\"" << mount_levelling_name(r.mount_levelling.outcome)
         << "\",\"angle_deg\":" << r.mount_levelling.angle_rad * 180.0 / M_PI
         << ",\"feet\":" << r.mount_levelling.feet

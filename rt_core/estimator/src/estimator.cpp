@@ -352,6 +352,21 @@ void Estimator::observe_feet(const JointSample& joints, double dt, bool standing
     }
     f.velocity = J_i * qd;
     f.velocity_covariance = qd_var * (J_i * J_i.transpose());
+    f.flat = leg.flat_foot;
+    f.rolling = false;
+    if (leg.flat_foot) {
+      // The sole turns relative to the base at A qdot (A: the joint axes, base frame).
+      Eigen::Matrix<double, 3, kMaxJointsPerLeg> A_i;
+      if (imu_axes_are_base_axes_) {
+        A_i = kin.joint_axes;
+        f.sole_normal = kin.foot_rotation.col(2);
+      } else {
+        A_i.noalias() = R_ib * kin.joint_axes;
+        f.sole_normal = R_ib * kin.foot_rotation.col(2);
+      }
+      f.sole_rate = A_i * qd;
+      f.sole_rate_covariance = qd_var * (A_i * A_i.transpose());
+    }
     f.valid = true;
   }
 }
@@ -361,6 +376,7 @@ void Estimator::update_leg_odometry(const JointSample& joints) {
   if (!(dt > 0.0) || dt > params_.max_dt_s) dt = params_.nominal_dt_s;
   last_joint_time_ns_ = joints.time_ns;
   observe_feet(joints, dt);
+  mark_rolling_soles();
 
   const double gyro_var =
       params_.imu.gyro_noise_density * params_.imu.gyro_noise_density / params_.nominal_dt_s;
@@ -369,6 +385,7 @@ void Estimator::update_leg_odometry(const JointSample& joints) {
   for (int l = 0; l < model_.num_legs; ++l) {
     if (last_lo_.slipped[static_cast<std::size_t>(l)]) ++counters_.feet_slip_rejected;
   }
+  measure_sole_rate();
   switch (last_lo_.refusal) {
     case LegOdometryRefusal::kTooFewStanceLegs:
       ++counters_.lo_too_few_stance_legs;
@@ -379,6 +396,60 @@ void Estimator::update_leg_odometry(const JointSample& joints) {
     default:
       break;
   }
+}
+
+void Estimator::mark_rolling_soles() {
+  // A flat sole in contact turns with the world only while it rolls on its heel or toe (touch-
+  // down, push-off): its frame's origin then moves although the foot is loaded, so it does not
+  // vote in leg odometry. Its rate against the world is the gyro's plus its rate against the
+  // base (w + A qdot), taken with the start-up gyro bias so that replay is exact.
+  const Vec3 rate = last_imu_.angular_rate - gyro_bias_reference_;
+  for (int l = 0; l < model_.num_legs; ++l) {
+    FootObservation& f = feet_[static_cast<std::size_t>(l)];
+    if (!f.flat || !f.valid || f.contact.probability < params_.leg_odometry.min_contact_probability)
+      continue;
+    f.rolling = !((rate + f.sole_rate).norm() <= params_.leg_odometry.sole_max_rate);
+    if (f.rolling) ++counters_.sole_rolling;
+  }
+}
+
+void Estimator::measure_sole_rate() {
+  // A loaded stance sole flat on the ground does not turn: w_sole = w + A qdot = 0, so the gyro
+  // reads  w_meas = b_w - A qdot + n  and  w_meas + A qdot  measures the bias b_w. The flat soles
+  // that leg odometry used this tick vote, weighted by their contact probability.
+  last_sole_.valid = false;
+  const LegOdometryParams& p = params_.leg_odometry;
+  double w_sum = 0.0;
+  Vec3 bias = Vec3::Zero();
+  Mat3 cov = Mat3::Zero();
+  for (int l = 0; l < model_.num_legs; ++l) {
+    const auto lu = static_cast<std::size_t>(l);
+    const FootObservation& f = feet_[lu];
+    if (!f.flat || !f.valid || f.rolling || !last_lo_.used[lu] || f.contact.impact) continue;
+    const double w = f.contact.probability;
+    w_sum += w;
+    bias += w * (last_imu_.angular_rate + f.sole_rate);
+    cov += (w * w) * f.sole_rate_covariance;
+  }
+  if (!(w_sum > 0.0)) return;
+  const double gyro_var =
+      params_.imu.gyro_noise_density * params_.imu.gyro_noise_density / params_.nominal_dt_s;
+  last_sole_.gyro_bias = bias / w_sum;
+  last_sole_.covariance =
+      cov / (w_sum * w_sum) + (gyro_var + p.sole_rate_sigma * p.sole_rate_sigma) * Mat3::Identity();
+  last_sole_.valid = true;
+}
+
+void Estimator::apply_sole_rate(FilterState& s, const HistoryEntry& in, bool count) {
+  if (!in.sole_valid || params_.bias_mode == BiasMode::kHold) return;
+  Mat3 R;
+  R << in.sole_cov[0], in.sole_cov[1], in.sole_cov[2], in.sole_cov[1], in.sole_cov[3],
+      in.sole_cov[4], in.sole_cov[2], in.sole_cov[4], in.sole_cov[5];
+  const UpdateReport rep = update_selected_block<3>(s.x, s.P, Vec3(in.sole_bias - s.x.gyro_bias), R,
+                                                    kGyroBias, params_.gating.chi2_3dof, false);
+  if (count && rep.outcome == UpdateOutcome::kApplied) ++counters_.sole_updates;
+  if (count && rep.outcome == UpdateOutcome::kGated) ++counters_.sole_gated;
+  s.angular_velocity = in.gyro - s.x.gyro_bias;
 }
 
 void Estimator::record_head() {
@@ -398,7 +469,14 @@ void Estimator::record_head() {
     const Mat3& R = last_lo_.covariance;
     e.lo_cov = {R(0, 0), R(0, 1), R(0, 2), R(1, 1), R(1, 2), R(2, 2)};
   }
+  e.sole_valid = last_sole_.valid;
+  if (last_sole_.valid) {
+    e.sole_bias = last_sole_.gyro_bias;
+    const Mat3& S = last_sole_.covariance;
+    e.sole_cov = {S(0, 0), S(0, 1), S(0, 2), S(1, 1), S(1, 2), S(2, 2)};
+  }
   apply_leg_odometry(filter_, e, consecutive_lo_refusals_, true);
+  apply_sole_rate(filter_, e, true);
   store_posterior(filter_, e);
   e.consecutive_lo_refusals = consecutive_lo_refusals_;
   if (refiltering_ && cursor_ < history_.oldest() + 1) {
@@ -460,6 +538,9 @@ void Estimator::level_mount(const Vec3& mean_specific_force) {
     f.position = E * f.position;
     f.velocity = E * f.velocity;
     f.velocity_covariance = E * f.velocity_covariance * E.transpose();
+    f.sole_rate = E * f.sole_rate;
+    f.sole_rate_covariance = E * f.sole_rate_covariance * E.transpose();
+    f.sole_normal = E * f.sole_normal;
   }
 }
 
@@ -556,6 +637,7 @@ void Estimator::replay_entry(std::int64_t seq) {
   }
   s.time_ns = e.time_ns;
   apply_leg_odometry(s, e, consecutive, false);
+  apply_sole_rate(s, e, false);
   apply_corrections(seq, s);
   store_posterior(s, e);
   e.consecutive_lo_refusals = consecutive;

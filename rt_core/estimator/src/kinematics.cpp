@@ -54,6 +54,7 @@ void foot_from_frames(const LegModel& leg, const ChainFrames& f, LegKinematics& 
   const int n = leg.num_joints;
   const auto last = static_cast<std::size_t>(n - 1);
   out.foot_position = f.origin[last] + f.rot[last] * leg.foot_xyz;
+  out.foot_rotation = f.rot[last] * leg.foot_rot;
   out.foot_jacobian.setZero();
   out.joint_axes.setZero();
   // Revolute joint j moves the foot with velocity axis_j x (foot - origin_j) per unit rate.

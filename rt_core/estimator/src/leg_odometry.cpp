@@ -37,7 +37,7 @@ LegOdometryMeasurement LegOdometry::measure(const std::array<FootObservation, kM
   for (int l = 0; l < num_legs; ++l) {
     const auto lu = static_cast<std::size_t>(l);
     const FootObservation& f = feet[lu];
-    if (!f.valid || f.contact.probability < params_.min_contact_probability) continue;
+    if (!f.valid || f.rolling || f.contact.probability < params_.min_contact_probability) continue;
     v_foot[lu] = -f.velocity - W * f.position;
     voting[lu] = true;
     ++n_voting;

@@ -46,6 +46,25 @@ TEST(LegOdometry, WeightsAreContactProbabilities) {
   EXPECT_NEAR(m.velocity.x(), 0.4 + 0.3 * 0.5 / 3.5, 1e-12);
 }
 
+TEST(LegOdometry, ARollingSoleDoesNotVote) {
+  // A flat sole rolling on its toe (Estimator::mark_rolling_soles) is loaded but its frame's
+  // origin moves: it must not pull the measurement, whatever its contact probability.
+  LegOdometryParams p;
+  p.slip_gate = 10.0;
+  LegOdometry lo(p);
+  const Vec3 v(0.3, 0.0, 0.0), w = Vec3::Zero();
+  auto feet = four_feet(v, w);
+  feet[1].velocity += Vec3(0.0, 0.0, -0.2);  // the origin of a sole rising on its toe
+  feet[1].rolling = true;
+  const auto m = lo.measure(feet, 4, w, 0.0);
+  ASSERT_TRUE(m.valid);
+  EXPECT_FALSE(m.used[1]);
+  EXPECT_EQ(m.stance_legs, 3);
+  EXPECT_LT((m.velocity - v).norm(), 1e-15);
+  feet[1].rolling = false;  // the same foot taken as flat moves the measurement by 0.05 m/s
+  EXPECT_NEAR(lo.measure(feet, 4, w, 0.0).velocity.z(), 0.05, 1e-12);
+}
+
 TEST(LegOdometry, SlippingFootIsDroppedAndCounted) {
   LegOdometryParams p;  // slip gate 0.2 m/s
   LegOdometry lo(p);

@@ -78,12 +78,39 @@ TEST(MountLevelling, ThreeFeetAreEnoughAndLiftedFeetDoNotCount) {
   EXPECT_NEAR(m.angle_rad / kDeg, 1.0, 1e-9);
 }
 
+TEST(MountLevelling, TwoFlatSolesLevelABiped) {
+  // Two soles span no plane of points, but each is the ground's plane: their mean normal (IMU
+  // frame) against gravity's up gives the mount's roll and pitch, as three point feet do.
+  const double roll = 1.5 * kDeg, pitch = -2.0 * kDeg;
+  const Vec3 f = specific_force_at_rest(roll, pitch, 0.0);
+  std::array<FootObservation, kMaxLegs> feet = feet_in_imu_frame(Vec3::Zero(), 2);
+  for (int l = 0; l < 2; ++l) {
+    feet[static_cast<std::size_t>(l)].flat = true;
+    feet[static_cast<std::size_t>(l)].sole_normal = Vec3::UnitZ();  // level soles, base frame
+  }
+  const MountLevelling m = level_mount_from_feet(feet, 2, f, levelling_on());
+  ASSERT_EQ(m.outcome, MountLevellingOutcome::kApplied);
+  EXPECT_EQ(m.feet, 2);
+  EXPECT_NEAR(m.angle_rad, std::hypot(roll, pitch), 1e-4);
+  // The corrected mounting sees gravity along the base's z axis.
+  EXPECT_LT((m.correction * Vec3::UnitZ() - f.normalized()).norm(), 1e-12);
+  // Two point feet cannot level; one sole lifted leaves the other to do it.
+  for (auto& foot : feet) foot.flat = false;
+  EXPECT_EQ(level_mount_from_feet(feet, 2, f, levelling_on()).outcome,
+            MountLevellingOutcome::kTooFewFeet);
+  feet[0].flat = true;
+  feet[1].contact.probability = 0.0;
+  EXPECT_EQ(level_mount_from_feet(feet, 2, f, levelling_on()).outcome,
+            MountLevellingOutcome::kApplied);
+}
+
 TEST(MountLevelling, RefusesWhatItCannotLevelAndSaysWhy) {
   const Vec3 level(0.0, 0.0, 9.81);
   std::array<FootObservation, kMaxLegs> two = feet_in_imu_frame(Vec3::Zero(), 2);
   MountLevelling m = level_mount_from_feet(two, 4, level, levelling_on());
   EXPECT_EQ(m.outcome, MountLevellingOutcome::kTooFewFeet);
-  EXPECT_STREQ(mount_levelling_name(m.outcome), "too few feet in contact");
+  EXPECT_STREQ(mount_levelling_name(m.outcome),
+               "too few feet in contact (three points or a flat sole)");
 
   std::array<FootObservation, kMaxLegs> line = feet_in_imu_frame(Vec3::Zero());
   for (FootObservation& f : line) f.position.y() = 0.0;  // all four along the body's axis

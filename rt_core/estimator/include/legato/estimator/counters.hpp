@@ -18,8 +18,11 @@ struct EstimatorCounters {
   std::uint64_t legs_refused_non_finite = 0;
   std::uint64_t legs_stale = 0;  // marked invalid by the sample assembly
   std::uint64_t lo_updates = 0;
-  std::uint64_t lo_gated = 0;   // chi-squared gate
-  std::uint64_t lo_forced = 0;  // applied after max_consecutive_refusals
+  std::uint64_t lo_gated = 0;      // chi-squared gate
+  std::uint64_t lo_forced = 0;     // applied after max_consecutive_refusals
+  std::uint64_t sole_updates = 0;  // flat soles' rate fused (gyro bias, docs/architecture.md)
+  std::uint64_t sole_gated = 0;    // refused by the chi-squared gate
+  std::uint64_t sole_rolling = 0;  // stance soles left out: turning faster than sole_max_rate
   std::uint64_t lo_too_few_stance_legs = 0;
   std::uint64_t lo_too_fast = 0;
   std::uint64_t lo_not_positive_definite = 0;

@@ -124,8 +124,15 @@ class Estimator {
                  const Vec3& accel1, double dt) const;
   UpdateOutcome apply_leg_odometry(FilterState& s, const HistoryEntry& in,
                                    std::int32_t& consecutive, bool count);
+  /// Flat soles: the gyro bias that the stance soles' rate measures (docs/architecture.md).
+  void apply_sole_rate(FilterState& s, const HistoryEntry& in, bool count);
   void apply_corrections(std::int64_t seq, FilterState& s);
   void record_head();
+  /// This tick's flat-sole measurement (last_sole_) from feet_ and the feet leg odometry used.
+  void measure_sole_rate();
+  /// Flat soles turning faster than sole_max_rate (rolling on heel or toe):
+  /// FootObservation::rolling.
+  void mark_rolling_soles();
   void replay_entry(std::int64_t seq);
   void refilter(int budget);
   bool state_at(TimeNs t, NominalState& out) const;
@@ -164,6 +171,11 @@ class Estimator {
   std::array<FootObservation, kMaxLegs> feet_{};
   std::array<bool, kMaxLegs> impact_active_{};
   LegOdometryMeasurement last_lo_{};
+  struct SoleRateMeasurement {
+    bool valid = false;
+    Vec3 gyro_bias = Vec3::Zero();  // raw gyro less the rate the soles give the base
+    Mat3 covariance = Mat3::Identity();
+  } last_sole_{};
   std::int32_t consecutive_lo_refusals_ = 0;
   std::int32_t max_lo_refusals_ = 1;             // gating.max_refused_s in ticks of nominal_dt_s
   std::int32_t consecutive_aicp_gated_ = 0;      // AICP poses gated in a row (first evaluations)

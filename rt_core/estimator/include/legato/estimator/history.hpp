@@ -27,6 +27,8 @@ struct HistoryEntry {
   Vec3 lo_velocity = Vec3::Zero();   // leg-odometry base velocity (NaN x when none)
   Vec3 lo_mean_foot = Vec3::Zero();  // weighted mean foot position of that measurement
   std::array<double, 6> lo_cov{};    // its covariance, upper triangle
+  Vec3 sole_bias = Vec3::Zero();     // flat soles: the gyro bias they measure (sole_valid)
+  std::array<double, 6> sole_cov{};  // its covariance, upper triangle
   // Posterior.
   std::array<double, 19> x{};  // p, v, q (x, y, z, w), b_a, b_w, b_lo
   std::array<double, kCovUpperSize> P{};
@@ -35,6 +37,7 @@ struct HistoryEntry {
   std::int16_t first_correction = -1;  // index into the correction pool, -1 for none
   StepKind kind = StepKind::kAnchor;
   bool lo_valid = false;
+  bool sole_valid = false;
 };
 
 void store_posterior(const FilterState& s, HistoryEntry& e);

@@ -7,6 +7,7 @@ namespace legato {
 
 struct LegKinematics {
   Vec3 foot_position = Vec3::Zero();                // x_b_f: foot centre in the base frame
+  Mat3 foot_rotation = Mat3::Identity();            // R_b_f: the foot's contact frame in the base
   LegJacobian foot_jacobian = LegJacobian::Zero();  // d x_b_f / d q (columns past num_joints are 0)
   /// Joint axes in the base frame: the foot's angular velocity relative to the base is
   /// joint_axes * qdot (what makes a spherical foot roll).

@@ -21,6 +21,12 @@ struct FootObservation {
   Vec3 velocity = Vec3::Zero();             // its velocity relative to the base
   Mat3 velocity_covariance = Mat3::Zero();  // from joint velocity noise: J Sigma_qdot J^T
   FootContact contact{};
+  // Flat soles only (LegModel::flat_foot).
+  bool flat = false;
+  bool rolling = false;           // in contact but turning faster than sole_max_rate: does not vote
+  Vec3 sole_rate = Vec3::Zero();  // the sole's angular velocity relative to the base: A qdot
+  Mat3 sole_rate_covariance = Mat3::Zero();  // A Sigma_qdot A^T
+  Vec3 sole_normal = Vec3::UnitZ();          // the sole's z axis (out of the ground)
 };
 
 enum class LegOdometryRefusal : int { kNone = 0, kTooFewStanceLegs, kTooFast, kCount };

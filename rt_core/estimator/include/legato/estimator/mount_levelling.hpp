@@ -18,7 +18,7 @@ namespace legato {
 enum class MountLevellingOutcome : int {
   kOff = 0,      // InitParams::level_mount_from_feet is false
   kApplied,      // the mounting was corrected by `correction`
-  kTooFewFeet,   // fewer than three feet in contact
+  kTooFewFeet,   // fewer than three feet in contact, and no flat sole
   kFeetInALine,  // the stance feet do not span a plane (min_feet_spread_m)
   kTooLarge,     // the plane is tilted from gravity by more than max_mount_correction: ground
                  // not level, or the configured mounting is wrong by more than a residual

@@ -99,6 +99,14 @@ struct LegOdometryParams {
   int min_stance_legs = 1;
   double max_speed = 3.0;  // m/s: larger combined velocities are refused
   double slip_gate = 0.2;  // m/s: a foot this far from the consensus is dropped
+  /// Flat soles (robot.legs[].foot.contact: flat; docs/architecture.md, "Flat feet"). A loaded
+  /// sole turning faster than sole_max_rate against the world (gyro + A qdot, A: the leg's joint
+  /// axes) rolls on its heel or toe: its frame moves, and it does not vote in leg odometry. A
+  /// flat one does not turn, so with bias_mode estimate the base's rate -A qdot measures the
+  /// gyro's bias; sole_rate_sigma is the 1-sigma of the rate a flat sole still has (a compliant
+  /// sole or ankle, a soft floor).
+  double sole_rate_sigma = 0.05;  // rad/s
+  double sole_max_rate = 0.5;     // rad/s
 };
 
 struct GatingParams {

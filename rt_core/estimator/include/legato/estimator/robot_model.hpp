@@ -33,6 +33,12 @@ struct LegModel {
   /// Foot centre in the last joint's frame.
   Vec3 foot_xyz = Vec3::Zero();
   double foot_radius = 0.0;
+  /// Orientation of the foot's contact frame in the last joint's frame. For a flat sole, its
+  /// z axis is the sole's normal (out of the ground when flat on it).
+  Mat3 foot_rot = Mat3::Identity();
+  /// A flat sole (a humanoid's foot) rather than a point or a sphere: while it is flat on the
+  /// ground its orientation is held too, not only its position (docs/architecture.md).
+  bool flat_foot = false;
 
   [[nodiscard]] std::string_view name_view() const { return {name.data()}; }
 };
