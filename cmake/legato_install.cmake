@@ -37,6 +37,11 @@ if(TARGET yaml-cpp AND NOT CMAKE_CROSSCOMPILING)
   # The programs of the offline job and the plots they draw.
   install(TARGETS legato-estimate RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(PROGRAMS ${CMAKE_BINARY_DIR}/bin/legato-import DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # Bringing up a new robot (docs/new_robot.md): its robot: section from its URDF or xacro.
+  if(TARGET legato-urdf)
+    install(TARGETS legato-urdf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(PROGRAMS ${CMAKE_BINARY_DIR}/bin/legato-xacro DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
   install(FILES ${PROJECT_SOURCE_DIR}/hil_tests/eval/plot_run.py
           DESTINATION ${CMAKE_INSTALL_DATADIR}/legato)
 endif()

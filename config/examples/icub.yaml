@@ -80,10 +80,10 @@ estimator:
   imu_noise:
     preset: xsens_mti_600        # an Xsens MTi on root_link (the data sheet's figures)
   init:
-    # A humanoid that balances is never as still as a quadruped on four feet: its base sways by
-    # a few cm/s while standing (the MEMS accelerometer's own noise at 100 Hz is 6e-3 m/s^2; the
-    # sway's accelerations stay well below 1 m/s^2).
-    max_accel_std: 1.0               # m/s^2
+    # A humanoid that balances is never as still as a quadruped on four feet: its base sways
+    # while it stands. Standing is what its feet say: both soles loaded and their distance
+    # unchanged (to max_feet_motion_m, 2 cm) for the whole window; the IMU's spread is not tested.
+    standing: feet
     max_gyro_std: 0.05               # rad/s
     level_mount_from_feet: true      # from the soles' plane (a biped on two flat feet)
   contact:

@@ -14,6 +14,7 @@ cmake --install "$BUILD" --prefix "$TMP/prefix" >"$TMP/install.log" 2>&1 ||
 for f in lib/cmake/legato/legatoConfig.cmake lib/cmake/legato/legatoTargets.cmake \
          include/legato/estimator/estimator.hpp include/legato/config/robot_config.hpp \
          include/legato/offline/dataset.hpp bin/legato-estimate bin/legato-import \
+         bin/legato-urdf bin/legato-xacro \
          share/legato/plot_run.py; do
   [ -e "$TMP/prefix/$f" ] || fail "not installed: $f"
 done

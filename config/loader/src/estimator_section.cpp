@@ -31,6 +31,17 @@ void read_init(const MapReader& m, InitParams& p) {
       m.number_or("stationary_duration_s", p.stationary_duration_s, Bound::kPositive);
   p.max_gyro_std = m.number_or("max_gyro_std", p.max_gyro_std, Bound::kPositive);
   p.max_accel_std = m.number_or("max_accel_std", p.max_accel_std, Bound::kPositive);
+  if (auto v = m.find("standing")) {
+    const std::string s = v->string();
+    if (s == "imu") {
+      p.standing = StandingDetection::kImu;
+    } else if (s == "feet") {
+      p.standing = StandingDetection::kFeet;
+    } else {
+      v->fail("must be 'imu' or 'feet' (got '" + s + "')");
+    }
+  }
+  p.max_feet_motion_m = m.number_or("max_feet_motion_m", p.max_feet_motion_m, Bound::kPositive);
   p.sigma_position = m.number_or("sigma_position", p.sigma_position, Bound::kNonNegative);
   p.sigma_velocity = m.number_or("sigma_velocity", p.sigma_velocity, Bound::kNonNegative);
   if (auto v = m.find("sigma_roll_pitch_deg")) {
@@ -194,11 +205,11 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
     p.imu_limits.max_specific_force =
         lim.number_or("max_specific_force", p.imu_limits.max_specific_force, Bound::kPositive);
   }
-  read_init(m.optional_map(
-                "init", {"stationary_duration_s", "max_gyro_std", "max_accel_std", "sigma_position",
-                         "sigma_velocity", "sigma_roll_pitch_deg", "sigma_yaw_deg",
-                         "sigma_accel_bias", "sigma_gyro_bias", "level_mount_from_feet",
-                         "max_mount_correction_deg", "min_feet_spread_m"}),
+  read_init(m.optional_map("init", {"stationary_duration_s", "max_gyro_std", "max_accel_std",
+                                    "standing", "max_feet_motion_m", "sigma_position",
+                                    "sigma_velocity", "sigma_roll_pitch_deg", "sigma_yaw_deg",
+                                    "sigma_accel_bias", "sigma_gyro_bias", "level_mount_from_feet",
+                                    "max_mount_correction_deg", "min_feet_spread_m"}),
             p.init);
   read_contact(
       m.optional_map("contact", {"force_source", "model", "beta0", "beta1", "schmitt_low_n",

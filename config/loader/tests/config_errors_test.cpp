@@ -219,6 +219,12 @@ TEST(ConfigErrors, FlatSolesAndRotationsInRadians) {
                       kLineLeg0Foot, "robot.legs[0].foot.contact", "must be point or flat");
 }
 
+TEST(ConfigErrors, StandingDetectionIsImuOrFeet) {
+  const ConfigError e = load_error(
+      edit(kLineBiasMode, "bias_mode: hold", "bias_mode: hold\n  init: {standing: wobbling}"));
+  EXPECT_CONFIG_ERROR(e, kLineBiasMode + 1, "estimator.init.standing", "must be 'imu' or 'feet'");
+}
+
 TEST(ConfigErrors, TooManyLegsAndJoints) {
   std::string seven_legs = "robot:\n  name: x\n  total_mass: 1\n  imu: {xyz: [0, 0, 0]}\n  legs:\n";
   for (int l = 0; l < 7; ++l) {
@@ -486,6 +492,8 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
     stationary_duration_s: 3.0
     max_gyro_std: 0.03
     max_accel_std: 0.4
+    standing: feet
+    max_feet_motion_m: 0.03
     sigma_position: 0.002
     sigma_velocity: 0.06
     sigma_roll_pitch_deg: 2.0
@@ -535,6 +543,8 @@ TEST(ConfigOptional, EveryEstimatorKeyReachesItsField) {
   EXPECT_EQ(p.init.stationary_duration_s, 3.0);
   EXPECT_EQ(p.init.max_gyro_std, 0.03);
   EXPECT_EQ(p.init.max_accel_std, 0.4);
+  EXPECT_EQ(p.init.standing, StandingDetection::kFeet);
+  EXPECT_EQ(p.init.max_feet_motion_m, 0.03);
   EXPECT_EQ(p.init.sigma_position, 0.002);
   EXPECT_EQ(p.init.sigma_velocity, 0.06);
   EXPECT_DOUBLE_EQ(p.init.sigma_roll_pitch, 2.0 * kDeg);

@@ -485,7 +485,44 @@ void Estimator::record_head() {
   }
 }
 
+bool Estimator::feet_standing(const JointSample& joints) {
+  double dt = checked_seconds_between(last_joint_time_ns_, joints.time_ns);
+  if (!(dt > 0.0) || dt > params_.max_dt_s) dt = params_.nominal_dt_s;
+  observe_feet(joints, dt, true);
+  // The base of a robot that balances moves against its feet; planted feet keep their distances
+  // to one another (the base's sway turns the vectors between them, not their lengths).
+  std::array<double, kMaxLegs> distance{};
+  for (int l = 0; l < model_.num_legs; ++l) {
+    const auto lu = static_cast<std::size_t>(l);
+    const FootObservation& f = feet_[lu];
+    if (!f.valid || f.contact.probability < 0.5 || f.contact.impact) {
+      have_standing_distances_ = false;
+      return false;
+    }
+    distance[lu] = (f.position - feet_[0].position).norm();
+  }
+  bool moved = false;
+  for (int l = 1; l < model_.num_legs && have_standing_distances_; ++l) {
+    const auto lu = static_cast<std::size_t>(l);
+    moved = moved ||
+            !(std::abs(distance[lu] - standing_distances_[lu]) <= params_.init.max_feet_motion_m);
+  }
+  if (moved || !have_standing_distances_) standing_distances_ = distance;  // a window's reference
+  have_standing_distances_ = true;
+  return !moved;
+}
+
 void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
+  if (params_.init.standing == StandingDetection::kFeet) {
+    // Standing is what the feet say: a window with a tick whose feet do not stand starts again.
+    const bool standing = feet_standing(joints);
+    if (!standing) {
+      if (feet_were_standing_) ++counters_.init_restarts;
+      initializer_.restart();
+      init_window_complete_ = false;
+    }
+    feet_were_standing_ = standing;
+  }
   last_joint_time_ns_ = joints.time_ns;
   if (!init_window_complete_) return;
   const StaticInitResult& r = initializer_.result();
@@ -505,7 +542,10 @@ void Estimator::finish_initialisation_if_ready(const JointSample& joints) {
   gyro_bias_reference_ = r.gyro_bias;
 
   // World frame: x, y and yaw at the base's start; z = 0 on the ground under the stance feet.
-  observe_feet(joints, params_.nominal_dt_s, true);
+  // (With StandingDetection::kFeet this tick's feet are already observed.)
+  if (params_.init.standing != StandingDetection::kFeet) {
+    observe_feet(joints, params_.nominal_dt_s, true);
+  }
   level_mount(r.mean_specific_force);
   const Mat3 R_wi = r.orientation.toRotationMatrix();
   const Mat3 R_wb = R_wi * R_base_imu_.transpose();

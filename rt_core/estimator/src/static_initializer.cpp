@@ -34,8 +34,11 @@ bool StaticInitializer::add(const ImuSample& s) {
   const Vec3 mean_f = sum_f_ / n;
   const Vec3 var_w = (sum_w2_ / n - mean_w.cwiseAbs2()).cwiseMax(0.0);
   const Vec3 var_f = (sum_f2_ / n - mean_f.cwiseAbs2()).cwiseMax(0.0);
+  // A robot that balances sways: its accelerometer's spread says nothing of standing, its feet
+  // do (the estimator restarts the window when they move, StandingDetection::kFeet).
+  const bool test_accel = params_.standing == StandingDetection::kImu;
   if (std::sqrt(var_w.maxCoeff()) > params_.max_gyro_std ||
-      std::sqrt(var_f.maxCoeff()) > params_.max_accel_std) {
+      (test_accel && std::sqrt(var_f.maxCoeff()) > params_.max_accel_std)) {
     ++restarts_;
     restart();
     return false;

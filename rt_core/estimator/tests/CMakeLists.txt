@@ -3,7 +3,7 @@ set(EST_TEST_INC ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(t kinematics imu_process_model ekf_update contact leg_odometry estimator_scenarios
           bias_modes bad_input consistency_nees refilter leg_odometry_bias mount_levelling
-          joint_rate)
+          joint_rate standing_detection)
   legato_add_test(NAME estimator_${t}_test SOURCES test_${t}.cpp LIBS ${EST_TEST_LIBS} LABELS unit)
   target_include_directories(estimator_${t}_test PRIVATE ${EST_TEST_INC})
 endforeach()

@@ -137,6 +137,8 @@ class Estimator {
   void refilter(int budget);
   bool state_at(TimeNs t, NominalState& out) const;
   void finish_initialisation_if_ready(const JointSample& joints);
+  /// StandingDetection::kFeet: every leg in contact and still against the base (observes feet_).
+  bool feet_standing(const JointSample& joints);
   /// `standing`: at the end of the standing window, a leg with no joint rate yet (differentiated
   /// velocities, the first reading) is taken at rest rather than left out.
   void observe_feet(const JointSample& joints, double dt, bool standing = false);
@@ -159,6 +161,11 @@ class Estimator {
   EstimatorStatus status_ = EstimatorStatus::kInitialising;
   StaticInitializer initializer_;
   bool init_window_complete_ = false;
+  // StandingDetection::kFeet: the last tick's verdict, and the distances from the first foot to
+  // the others at the start of the window (when have_standing_distances_).
+  bool feet_were_standing_ = false;
+  bool have_standing_distances_ = false;
+  std::array<double, kMaxLegs> standing_distances_{};
   ContactClassifier contact_;
   JointRateDifferentiator joint_rates_;
   LegOdometry leg_odometry_;

@@ -39,10 +39,20 @@ enum class BiasMode {
   kEstimate,  // biases are random walks estimated online by the EKF
 };
 
+/// What says that the robot stands for the start-up window.
+enum class StandingDetection {
+  kImu,   // the IMU is still: gyro and accelerometer spreads below max_gyro_std, max_accel_std
+  kFeet,  // a robot that balances (its base sways, so the IMU is never still): every leg in
+          // contact and the distances between the feet unchanged to max_feet_motion_m, the whole
+          // window; the gyro's spread still below max_gyro_std, the accelerometer's not tested
+};
+
 struct InitParams {
   double stationary_duration_s = 2.0;  // standing window for gravity and gyro bias
   double max_gyro_std = 0.02;          // rad/s: above this the window is not stationary
   double max_accel_std = 0.3;          // m/s^2
+  StandingDetection standing = StandingDetection::kImu;
+  double max_feet_motion_m = 0.02;  // m: kFeet only
   // Initial 1-sigma uncertainties.
   double sigma_position = 1e-3;    // m
   double sigma_velocity = 0.05;    // m/s
