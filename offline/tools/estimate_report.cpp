@@ -130,8 +130,10 @@ std::string summary_text(const ReportNames& n, const EstimateResult& r) {
   } else {
     std::snprintf(b, sizeof b,
                   "start-up: the estimator never started (%llu restarts of the standing window: "
-                  "the IMU was never still for estimator.init.stationary_duration_s within "
-                  "init.max_gyro_std and init.max_accel_std)\n",
+                  "the robot never stood for estimator.init.stationary_duration_s; with "
+                  "init.standing imu the IMU's spread must stay within init.max_gyro_std and "
+                  "init.max_accel_std, with feet every foot must stay loaded (contact probability "
+                  "0.5 or more) and the gyro's within max_gyro_std)\n",
                   static_cast<unsigned long long>(c.init_restarts));
     o << b;
   }
