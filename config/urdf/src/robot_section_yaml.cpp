@@ -1,5 +1,7 @@
 // legato's `robot:` section from an imported URDF, and the rpy angles it writes rotations as.
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <initializer_list>
@@ -28,6 +30,23 @@ std::string vec(const Vec3& v) {
   std::string text;
   add(text, {"[", number(v.x()), ", ", number(v.y()), ", ", number(v.z()), "]"});
   return text;
+}
+
+/// A URDF name as a YAML scalar: as it is when it is made of letters, digits, '_', '-' and '.'
+/// (and does not start with '-'), else double-quoted with '"' and '\\' escaped.
+std::string yaml_name(const std::string& name) {
+  const bool plain =
+      !name.empty() && name[0] != '-' && std::all_of(name.begin(), name.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.';
+      });
+  if (plain) return name;
+  std::string quoted = "\"";
+  for (const char c : name) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  quoted += '"';
+  return quoted;
 }
 
 /// {xyz: [...], rpy: [...]}, the rpy left out when the rotation is the identity.
@@ -65,14 +84,14 @@ std::string robot_section_yaml(const ImportedRobot& robot, std::string_view sour
       {"# Fixed joints are folded into the next moving joint's origin, their links' mass into\n"});
   add(y, {"# the moving link's. Rotations are rpy in radians, URDF's convention.\n"});
   for (const std::string& note : robot.notes) add(y, {"# - ", note, "\n"});
-  add(y, {"robot:\n  name: ", robot.name, "\n"});
+  add(y, {"robot:\n  name: ", yaml_name(robot.name), "\n"});
   add(y, {"  total_mass: ", number(robot.total_mass), "   # kg, every link of the URDF\n"});
   add(y, {"  imu: ", pose(robot.imu_xyz, robot.imu_rot), "   # ", robot.imu_link, "\n"});
   add(y, {"  legs:\n"});
   for (const ImportedLeg& leg : robot.legs) {
-    add(y, {"    - name: ", leg.name, "\n      joints:\n"});
+    add(y, {"    - name: ", yaml_name(leg.name), "\n      joints:\n"});
     for (const ImportedJoint& j : leg.joints) {
-      add(y, {"        - name: ", j.name, j.continuous ? "   # continuous\n" : "\n"});
+      add(y, {"        - name: ", yaml_name(j.name), j.continuous ? "   # continuous\n" : "\n"});
       add(y, {"          origin: ", pose(j.origin_xyz, j.origin_rot), "\n"});
       add(y, {"          axis: ", vec(j.axis), "\n"});
       if (j.link_mass > 0.0) {

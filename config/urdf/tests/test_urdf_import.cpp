@@ -97,6 +97,19 @@ TEST(UrdfImport, FoldsFixedJointsAndReadsTheFeetFromTheirCollisionGeometry) {
   EXPECT_FALSE(ui::import_urdf(data("biped_flat.urdf"), point, "b").legs[0].foot.flat);
 }
 
+TEST(UrdfImport, NamesThatYamlWouldMisreadAreQuoted) {
+  // URDF names may hold what YAML gives a meaning to (": ", " #", a quote).
+  std::string xml = data("hexapod.urdf");
+  const std::string from = "name=\"l1_coxa\"", to = "name=\"l1: coxa #1 &quot;a&quot;\"";
+  ASSERT_NE(xml.find(from), std::string::npos);
+  xml.replace(xml.find(from), from.size(), to);
+  const ui::ImportedRobot robot = ui::import_urdf(xml, hexapod_request(), "hex");
+  const config::RobotConfig cfg =
+      config::load_robot_config_from_string(ui::robot_section_yaml(robot, "hex"), "quoted.yaml");
+  EXPECT_EQ(cfg.joint_names[0][0], "l1: coxa #1 \"a\"");
+  EXPECT_EQ(cfg.joint_names[0][1], robot.legs[0].joints[1].name);
+}
+
 TEST(UrdfImport, LinkMassesAreEveryLinkFixedToTheMovingOne) {
   const ui::ImportedRobot hex = ui::import_urdf(data("hexapod.urdf"), hexapod_request(), "hex");
   double leg_mass = 0.0;
