@@ -103,9 +103,7 @@ void Estimator::integrate(FilterState& s, const Vec3& gyro0, const Vec3& accel0,
 UpdateOutcome Estimator::apply_leg_odometry(FilterState& s, const HistoryEntry& in,
                                             std::int32_t& consecutive, bool count) {
   if (!in.lo_valid) return UpdateOutcome::kApplied;
-  Mat3 R;
-  R << in.lo_cov[0], in.lo_cov[1], in.lo_cov[2], in.lo_cov[1], in.lo_cov[3], in.lo_cov[4],
-      in.lo_cov[2], in.lo_cov[4], in.lo_cov[5];
+  const Mat3 R = from_upper_triangle(in.lo_cov);
   // The measurement was formed with the gyro less the start-up bias; with the state's bias the
   // term w x x_f changes by (b_hat - b_ref) x mean foot position.
   const Vec3 v_meas =
@@ -371,9 +369,13 @@ void Estimator::observe_feet(const JointSample& joints, double dt, bool standing
   }
 }
 
+double Estimator::joint_dt(const JointSample& joints) const {
+  const double dt = checked_seconds_between(last_joint_time_ns_, joints.time_ns);
+  return (dt > 0.0 && dt <= params_.max_dt_s) ? dt : params_.nominal_dt_s;
+}
+
 void Estimator::update_leg_odometry(const JointSample& joints) {
-  double dt = checked_seconds_between(last_joint_time_ns_, joints.time_ns);
-  if (!(dt > 0.0) || dt > params_.max_dt_s) dt = params_.nominal_dt_s;
+  const double dt = joint_dt(joints);
   last_joint_time_ns_ = joints.time_ns;
   observe_feet(joints, dt);
   mark_rolling_soles();
@@ -385,7 +387,7 @@ void Estimator::update_leg_odometry(const JointSample& joints) {
   for (int l = 0; l < model_.num_legs; ++l) {
     if (last_lo_.slipped[static_cast<std::size_t>(l)]) ++counters_.feet_slip_rejected;
   }
-  measure_sole_rate();
+  measure_sole_rate(gyro_var);
   switch (last_lo_.refusal) {
     case LegOdometryRefusal::kTooFewStanceLegs:
       ++counters_.lo_too_few_stance_legs;
@@ -413,11 +415,13 @@ void Estimator::mark_rolling_soles() {
   }
 }
 
-void Estimator::measure_sole_rate() {
+void Estimator::measure_sole_rate(double gyro_var) {
   // A loaded stance sole flat on the ground does not turn: w_sole = w + A qdot = 0, so the gyro
   // reads  w_meas = b_w - A qdot + n  and  w_meas + A qdot  measures the bias b_w. The flat soles
-  // that leg odometry used this tick vote, weighted by their contact probability.
+  // that leg odometry used this tick vote, weighted by their contact probability. Held biases
+  // take no measurement, so none is formed.
   last_sole_.valid = false;
+  if (params_.bias_mode == BiasMode::kHold) return;
   const LegOdometryParams& p = params_.leg_odometry;
   double w_sum = 0.0;
   Vec3 bias = Vec3::Zero();
@@ -432,8 +436,6 @@ void Estimator::measure_sole_rate() {
     cov += (w * w) * f.sole_rate_covariance;
   }
   if (!(w_sum > 0.0)) return;
-  const double gyro_var =
-      params_.imu.gyro_noise_density * params_.imu.gyro_noise_density / params_.nominal_dt_s;
   last_sole_.gyro_bias = bias / w_sum;
   last_sole_.covariance =
       cov / (w_sum * w_sum) + (gyro_var + p.sole_rate_sigma * p.sole_rate_sigma) * Mat3::Identity();
@@ -441,12 +443,10 @@ void Estimator::measure_sole_rate() {
 }
 
 void Estimator::apply_sole_rate(FilterState& s, const HistoryEntry& in, bool count) {
-  if (!in.sole_valid || params_.bias_mode == BiasMode::kHold) return;
-  Mat3 R;
-  R << in.sole_cov[0], in.sole_cov[1], in.sole_cov[2], in.sole_cov[1], in.sole_cov[3],
-      in.sole_cov[4], in.sole_cov[2], in.sole_cov[4], in.sole_cov[5];
-  const UpdateReport rep = update_selected_block<3>(s.x, s.P, Vec3(in.sole_bias - s.x.gyro_bias), R,
-                                                    kGyroBias, params_.gating.chi2_3dof, false);
+  if (!in.sole_valid) return;  // none is formed with held biases (measure_sole_rate)
+  const UpdateReport rep = update_selected_block<3>(s.x, s.P, Vec3(in.sole_bias - s.x.gyro_bias),
+                                                    from_upper_triangle(in.sole_cov), kGyroBias,
+                                                    params_.gating.chi2_3dof, false);
   if (count && rep.outcome == UpdateOutcome::kApplied) ++counters_.sole_updates;
   if (count && rep.outcome == UpdateOutcome::kGated) ++counters_.sole_gated;
   s.angular_velocity = in.gyro - s.x.gyro_bias;
@@ -466,14 +466,12 @@ void Estimator::record_head() {
   if (last_lo_.valid) {
     e.lo_velocity = last_lo_.velocity;
     e.lo_mean_foot = last_lo_.mean_foot_position;
-    const Mat3& R = last_lo_.covariance;
-    e.lo_cov = {R(0, 0), R(0, 1), R(0, 2), R(1, 1), R(1, 2), R(2, 2)};
+    e.lo_cov = upper_triangle(last_lo_.covariance);
   }
   e.sole_valid = last_sole_.valid;
   if (last_sole_.valid) {
     e.sole_bias = last_sole_.gyro_bias;
-    const Mat3& S = last_sole_.covariance;
-    e.sole_cov = {S(0, 0), S(0, 1), S(0, 2), S(1, 1), S(1, 2), S(2, 2)};
+    e.sole_cov = upper_triangle(last_sole_.covariance);
   }
   apply_leg_odometry(filter_, e, consecutive_lo_refusals_, true);
   apply_sole_rate(filter_, e, true);
@@ -486,9 +484,7 @@ void Estimator::record_head() {
 }
 
 bool Estimator::feet_standing(const JointSample& joints) {
-  double dt = checked_seconds_between(last_joint_time_ns_, joints.time_ns);
-  if (!(dt > 0.0) || dt > params_.max_dt_s) dt = params_.nominal_dt_s;
-  observe_feet(joints, dt, true);
+  observe_feet(joints, joint_dt(joints), true);
   // The base of a robot that balances moves against its feet; planted feet keep their distances
   // to one another (the base's sway turns the vectors between them, not their lengths).
   std::array<double, kMaxLegs> distance{};

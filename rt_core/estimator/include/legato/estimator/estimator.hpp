@@ -128,8 +128,11 @@ class Estimator {
   void apply_sole_rate(FilterState& s, const HistoryEntry& in, bool count);
   void apply_corrections(std::int64_t seq, FilterState& s);
   void record_head();
-  /// This tick's flat-sole measurement (last_sole_) from feet_ and the feet leg odometry used.
-  void measure_sole_rate();
+  /// This tick's flat-sole measurement (last_sole_) from feet_ and the feet leg odometry used;
+  /// `gyro_var` the gyro's white-noise variance in one sample.
+  void measure_sole_rate(double gyro_var);
+  /// Seconds since the last joint sample; nominal_dt_s when that is not a usable step.
+  [[nodiscard]] double joint_dt(const JointSample& joints) const;
   /// Flat soles turning faster than sole_max_rate (rolling on heel or toe):
   /// FootObservation::rolling.
   void mark_rolling_soles();

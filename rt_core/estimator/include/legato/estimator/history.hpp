@@ -40,6 +40,17 @@ struct HistoryEntry {
   bool sole_valid = false;
 };
 
+/// A symmetric 3 x 3 matrix as its upper triangle (xx, xy, xz, yy, yz, zz), and back: how an
+/// entry keeps the covariances of its measurements.
+inline std::array<double, 6> upper_triangle(const Mat3& m) {
+  return {m(0, 0), m(0, 1), m(0, 2), m(1, 1), m(1, 2), m(2, 2)};
+}
+inline Mat3 from_upper_triangle(const std::array<double, 6>& u) {
+  Mat3 m;
+  m << u[0], u[1], u[2], u[1], u[3], u[4], u[2], u[4], u[5];
+  return m;
+}
+
 void store_posterior(const FilterState& s, HistoryEntry& e);
 /// The filter state of an entry; angular_velocity is recomputed from its gyro sample.
 void load_posterior(const HistoryEntry& e, FilterState& s);
