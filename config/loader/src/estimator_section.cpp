@@ -1,12 +1,39 @@
 #include "estimator_section.hpp"
 
+#include <initializer_list>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "imu_presets.hpp"
 #include "units.hpp"
 
 namespace legato::config::detail {
 namespace {
+
+/// The value of an optional key that names one of `choices`, into `out` (unchanged when the key
+/// is absent); another name fails with "must be 'a', 'b' or 'c' (got 'x')".
+template <typename E>
+void read_choice(const MapReader& m, std::string_view key,
+                 std::initializer_list<std::pair<std::string_view, E>> choices, E& out) {
+  const std::optional<Value> v = m.find(key);
+  if (!v) return;
+  const std::string name = v->string();
+  std::string expected;
+  std::size_t i = 0;
+  for (const auto& [text, value] : choices) {
+    if (name == text) {
+      out = value;
+      return;
+    }
+    expected += (i == 0 ? "'" : (i + 1 == choices.size() ? " or '" : ", '"));
+    expected += text;
+    expected += '\'';
+    ++i;
+  }
+  v->fail("must be " + expected + " (got '" + name + "')");
+}
 
 void read_imu_noise(const MapReader& m, ImuNoiseParams& p) {
   p.gyro_noise_density =
@@ -31,16 +58,9 @@ void read_init(const MapReader& m, InitParams& p) {
       m.number_or("stationary_duration_s", p.stationary_duration_s, Bound::kPositive);
   p.max_gyro_std = m.number_or("max_gyro_std", p.max_gyro_std, Bound::kPositive);
   p.max_accel_std = m.number_or("max_accel_std", p.max_accel_std, Bound::kPositive);
-  if (auto v = m.find("standing")) {
-    const std::string s = v->string();
-    if (s == "imu") {
-      p.standing = StandingDetection::kImu;
-    } else if (s == "feet") {
-      p.standing = StandingDetection::kFeet;
-    } else {
-      v->fail("must be 'imu' or 'feet' (got '" + s + "')");
-    }
-  }
+  read_choice<StandingDetection>(
+      m, "standing", {{"imu", StandingDetection::kImu}, {"feet", StandingDetection::kFeet}},
+      p.standing);
   p.max_feet_motion_m = m.number_or("max_feet_motion_m", p.max_feet_motion_m, Bound::kPositive);
   p.sigma_position = m.number_or("sigma_position", p.sigma_position, Bound::kNonNegative);
   p.sigma_velocity = m.number_or("sigma_velocity", p.sigma_velocity, Bound::kNonNegative);
@@ -58,28 +78,14 @@ void read_init(const MapReader& m, InitParams& p) {
 }
 
 void read_contact(const MapReader& m, ContactParams& p) {
-  if (auto v = m.find("force_source")) {
-    const std::string source = v->string();
-    if (source == "joint_torques") {
-      p.force_source = ContactForceSource::kJointTorques;
-    } else if (source == "foot_sensor") {
-      p.force_source = ContactForceSource::kFootSensor;
-    } else if (source == "contact_flag") {
-      p.force_source = ContactForceSource::kContactFlag;
-    } else {
-      v->fail("must be 'joint_torques', 'foot_sensor' or 'contact_flag' (got '" + source + "')");
-    }
-  }
-  if (auto v = m.find("model")) {
-    const std::string model = v->string();
-    if (model == "logistic") {
-      p.model = ContactModel::kLogistic;
-    } else if (model == "schmitt") {
-      p.model = ContactModel::kSchmittTrigger;
-    } else {
-      v->fail("must be 'logistic' or 'schmitt' (got '" + model + "')");
-    }
-  }
+  read_choice<ContactForceSource>(m, "force_source",
+                                  {{"joint_torques", ContactForceSource::kJointTorques},
+                                   {"foot_sensor", ContactForceSource::kFootSensor},
+                                   {"contact_flag", ContactForceSource::kContactFlag}},
+                                  p.force_source);
+  read_choice<ContactModel>(
+      m, "model",
+      {{"logistic", ContactModel::kLogistic}, {"schmitt", ContactModel::kSchmittTrigger}}, p.model);
   p.beta0 = m.number_or("beta0", p.beta0, Bound::kAny);
   // A negative slope would make a harder push less likely to be a contact.
   p.beta1 = m.number_or("beta1", p.beta1, Bound::kPositive);
@@ -112,16 +118,10 @@ void read_leg_odometry(const MapReader& m, LegOdometryParams& p, int num_legs) {
   p.slip_gate = m.number_or("slip_gate", p.slip_gate, Bound::kPositive);
   p.sole_rate_sigma = m.number_or("sole_rate_sigma", p.sole_rate_sigma, Bound::kPositive);
   p.sole_max_rate = m.number_or("sole_max_rate", p.sole_max_rate, Bound::kPositive);
-  if (auto v = m.find("joint_velocity_source")) {
-    const std::string source = v->string();
-    if (source == "drives") {
-      p.joint_velocity_source = JointVelocitySource::kDrives;
-    } else if (source == "differentiated") {
-      p.joint_velocity_source = JointVelocitySource::kDifferentiated;
-    } else {
-      v->fail("must be 'drives' or 'differentiated' (got '" + source + "')");
-    }
-  }
+  read_choice<JointVelocitySource>(m, "joint_velocity_source",
+                                   {{"drives", JointVelocitySource::kDrives},
+                                    {"differentiated", JointVelocitySource::kDifferentiated}},
+                                   p.joint_velocity_source);
   p.joint_velocity_filter_s =
       m.number_or("joint_velocity_filter_s", p.joint_velocity_filter_s, Bound::kNonNegative);
   if (p.joint_velocity_filter_s > 1.0) m.fail_at("joint_velocity_filter_s", "must be at most 1 s");
@@ -147,16 +147,10 @@ void read_corrections(const MapReader& m, CorrectionParams& p) {
   if (auto v = m.find("max_in_flight")) p.max_in_flight = read_int_in(*v, 1, 4096, "in 1..4096");
   if (auto v = m.find("max_consecutive_aicp_gated"))
     p.max_consecutive_aicp_gated = read_int_in(*v, 0, 1'000'000, "in 0..1000000");
-  if (auto v = m.find("aicp_fusion")) {
-    const std::string mode = v->string();
-    if (mode == "position_orientation") {
-      p.aicp_fusion = AicpFusion::kPositionOrientation;
-    } else if (mode == "position_yaw") {
-      p.aicp_fusion = AicpFusion::kPositionYaw;
-    } else {
-      v->fail("must be 'position_orientation' or 'position_yaw' (got '" + mode + "')");
-    }
-  }
+  read_choice<AicpFusion>(m, "aicp_fusion",
+                          {{"position_orientation", AicpFusion::kPositionOrientation},
+                           {"position_yaw", AicpFusion::kPositionYaw}},
+                          p.aicp_fusion);
 }
 
 }  // namespace
@@ -173,16 +167,8 @@ EstimatorParams read_estimator_section(const MapReader& m, const RobotModel& rob
   }
   p.history_span_s = m.number_or("history_span_s", p.history_span_s, Bound::kPositive);
 
-  if (auto v = m.find("bias_mode")) {
-    const std::string mode = v->string();
-    if (mode == "hold") {
-      p.bias_mode = BiasMode::kHold;
-    } else if (mode == "estimate") {
-      p.bias_mode = BiasMode::kEstimate;
-    } else {
-      v->fail("must be 'hold' or 'estimate' (got '" + mode + "')");
-    }
-  }
+  read_choice<BiasMode>(
+      m, "bias_mode", {{"hold", BiasMode::kHold}, {"estimate", BiasMode::kEstimate}}, p.bias_mode);
 
   const MapReader noise =
       m.optional_map("imu_noise", {"preset", "gyro_noise_density", "accel_noise_density",
