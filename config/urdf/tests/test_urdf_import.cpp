@@ -121,6 +121,20 @@ TEST(UrdfImport, LinkMassesAreEveryLinkFixedToTheMovingOne) {
   }
   // The legs' links are part of the whole robot's mass, which also has the body's.
   EXPECT_GT(hex.total_mass, leg_mass);
+  // hexapod.urdf: l1's knee sensor (0.02 kg, centre (0.002, 0, 0.006) in its frame) hangs from
+  // the femur link (0.15 kg, centre (0.043, 0.002, -0.004)) by a fixed joint at (0.085, 0, 0),
+  // pitched 0.349 rad: one link of 0.17 kg for the femur joint. r1's femur has no sensor.
+  const ui::ImportedJoint& l1_femur = hex.legs[0].joints[1];
+  const ui::ImportedJoint& r1_femur = hex.legs[3].joints[1];
+  ASSERT_EQ(l1_femur.name, "l1_femur");
+  ASSERT_EQ(r1_femur.name, "r1_femur");
+  const Vec3 femur_com(0.043, 0.002, -0.004);
+  const Vec3 sensor_com =
+      Vec3(0.085, 0.0, 0.0) + rpy_to_matrix(0.0, 0.3490658503988659, 0.0) * Vec3(0.002, 0.0, 0.006);
+  EXPECT_NEAR(l1_femur.link_mass, 0.17, 1e-12);
+  EXPECT_LT((l1_femur.link_com - (0.15 * femur_com + 0.02 * sensor_com) / 0.17).norm(), 1e-12);
+  EXPECT_NEAR(r1_femur.link_mass, 0.15, 1e-12);
+  EXPECT_LT((r1_femur.link_com - femur_com).norm(), 1e-12);
 }
 
 TEST(UrdfImport, RefusesAKinematicLoopNamingTheLink) {
